@@ -1,0 +1,378 @@
+//! Case files (TOML): every parameter of a run, the paper's case as the embedded default, and
+//! validation that names the field, the value and what is allowed.
+
+use crate::geometry::TankShape;
+use crate::Real;
+use serde::{Deserialize, Serialize};
+
+/// The paper's case (Delorme et al., section 2), embedded as the default.
+pub const DEFAULT_CASE_TOML: &str = include_str!("../cases/paper.toml");
+
+/// A case as written in a TOML file. Unknown keys are errors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Tank geometry and roll axis.
+    pub tank: TankSection,
+    /// Liquid filling.
+    pub liquid: LiquidSection,
+    /// SPH discretisation and model constants.
+    pub sph: SphSection,
+    /// Prescribed roll.
+    pub motion: MotionSection,
+    /// Run control and output.
+    #[serde(default)]
+    pub run: RunSection,
+}
+
+/// Rectangular tank, in metres; tank coordinates have their origin on the roll axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TankSection {
+    /// Breadth B (m), along x.
+    pub breadth: Real,
+    /// Height H (m), along y.
+    pub height: Real,
+    /// Out-of-plane width w (m): the tank moment is the 2D moment times w.
+    pub width: Real,
+    /// Distance d from the roll axis up to the tank bottom (m); negative puts the axis above it.
+    pub bottom_above_axis: Real,
+}
+
+/// Liquid at rest before the motion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LiquidSection {
+    /// Still-water depth h (m).
+    pub depth: Real,
+    /// Reference density ρ0 (kg/m³).
+    pub density: Real,
+}
+
+/// SPH discretisation (paper section 3) and model constants.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphSection {
+    /// Initial fluid particle spacing dp (m).
+    pub particle_spacing: Real,
+    /// Smoothing length over particle spacing, h/dp (conventions default 1.3).
+    #[serde(default = "default_smoothing_ratio")]
+    pub smoothing_ratio: Real,
+    /// Numerical sound speed c_s (m/s), eq. (8).
+    pub sound_speed: Real,
+    /// Artificial viscosity α, eq. (6).
+    #[serde(default = "default_alpha")]
+    pub viscosity_alpha: Real,
+    /// Boundary force coefficient: f = coefficient × c_s², eq. (9) (paper: 0.01).
+    #[serde(default = "default_boundary_coefficient")]
+    pub boundary_force_coefficient: Real,
+    /// Target spacing Δp of the boundary particles along the walls (m), eq. (11).
+    pub boundary_spacing: Real,
+    /// Factor C on the viscous (Courant) time-step criterion Δt_2 = C·2h/(c_s(2+α)).
+    /// The paper prints none (C = 1), but its predictor-corrector amplifies acoustic modes by
+    /// about 1 + (c k Δt)⁴/8 per step, which α = 0.02 damps only for C ≲ 0.3 (see README).
+    #[serde(default = "default_courant_factor")]
+    pub courant_factor: Real,
+}
+
+fn default_courant_factor() -> Real {
+    0.25
+}
+
+fn default_smoothing_ratio() -> Real {
+    1.3
+}
+fn default_alpha() -> Real {
+    0.02
+}
+fn default_boundary_coefficient() -> Real {
+    0.01
+}
+
+/// Harmonic roll θ = θa sin(ωt) about the roll axis (conventions).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSection {
+    /// Roll amplitude θa (degrees).
+    pub roll_amplitude_deg: Real,
+    /// Roll frequency ω (rad/s).
+    pub omega: Real,
+    /// Smooth start: the amplitude ramps up over this many periods (0 = abrupt start).
+    #[serde(default)]
+    pub ramp_periods: Real,
+    /// Periods simulated after the settling phase.
+    pub periods: Real,
+    /// Leading periods left out of the analysis as transient.
+    pub transient_periods: Real,
+}
+
+/// Run control and output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSection {
+    /// Duration of the damped settling phase with the tank still (s), before the motion starts.
+    #[serde(default = "default_settling_time")]
+    pub settling_time: Real,
+    /// Interval between rows of the time-series file (s); 0 writes every time step.
+    /// The analysis always uses every time step.
+    #[serde(default)]
+    pub output_interval: Real,
+}
+
+fn default_settling_time() -> Real {
+    0.5
+}
+
+impl Default for RunSection {
+    fn default() -> Self {
+        Self {
+            settling_time: default_settling_time(),
+            output_interval: 0.0,
+        }
+    }
+}
+
+/// A case file field that failed validation, with its value and what is allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    /// The TOML could not be parsed into a case (syntax, unknown key, missing key, wrong type).
+    #[error("case file: {0}")]
+    Parse(String),
+    /// A field has a value outside its allowed range.
+    #[error("case field `{field}` = {value}: {allowed}")]
+    Invalid {
+        /// Dotted name of the field, e.g. `liquid.depth`.
+        field: &'static str,
+        /// The offending value as written.
+        value: String,
+        /// What is allowed, possibly in terms of other fields.
+        allowed: String,
+    },
+}
+
+fn invalid(field: &'static str, value: Real, allowed: impl Into<String>) -> CaseError {
+    CaseError::Invalid {
+        field,
+        value: format!("{value}"),
+        allowed: allowed.into(),
+    }
+}
+
+fn positive(field: &'static str, value: Real) -> Result<(), CaseError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, value, "must be a positive finite number"))
+    }
+}
+
+fn non_negative(field: &'static str, value: Real) -> Result<(), CaseError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, value, "must be a finite number ≥ 0"))
+    }
+}
+
+/// The smallest number of particle spacings the liquid depth must span (a thinner layer has no
+/// interior particle and no meaningful pressure).
+pub const MIN_DEPTH_IN_SPACINGS: Real = 3.0;
+
+impl Case {
+    /// The embedded paper case.
+    pub fn paper() -> Case {
+        Case::from_toml(DEFAULT_CASE_TOML).expect("the embedded case is valid")
+    }
+
+    /// Parses and validates a case from TOML text.
+    pub fn from_toml(text: &str) -> Result<Case, CaseError> {
+        let case: Case = toml::from_str(text).map_err(|e| CaseError::Parse(e.to_string()))?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// The case as TOML text.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a case always serialises")
+    }
+
+    /// Checks every field; the error names the first bad field, its value and the allowed range.
+    pub fn validate(&self) -> Result<(), CaseError> {
+        let t = &self.tank;
+        positive("tank.breadth", t.breadth)?;
+        positive("tank.height", t.height)?;
+        positive("tank.width", t.width)?;
+        if !t.bottom_above_axis.is_finite() {
+            return Err(invalid(
+                "tank.bottom_above_axis",
+                t.bottom_above_axis,
+                "must be a finite number of metres",
+            ));
+        }
+        let l = &self.liquid;
+        positive("liquid.depth", l.depth)?;
+        if l.depth >= t.height {
+            return Err(invalid(
+                "liquid.depth",
+                l.depth,
+                format!("must be below the tank height tank.height = {}", t.height),
+            ));
+        }
+        positive("liquid.density", l.density)?;
+        let s = &self.sph;
+        positive("sph.particle_spacing", s.particle_spacing)?;
+        if s.particle_spacing * MIN_DEPTH_IN_SPACINGS > l.depth {
+            return Err(invalid(
+                "sph.particle_spacing",
+                s.particle_spacing,
+                format!(
+                    "must be at most liquid.depth / {MIN_DEPTH_IN_SPACINGS} = {} so that the liquid is at least {MIN_DEPTH_IN_SPACINGS} particles deep",
+                    l.depth / MIN_DEPTH_IN_SPACINGS
+                ),
+            ));
+        }
+        positive("sph.smoothing_ratio", s.smoothing_ratio)?;
+        if !(1.0..=2.5).contains(&s.smoothing_ratio) {
+            return Err(invalid(
+                "sph.smoothing_ratio",
+                s.smoothing_ratio,
+                "must be between 1.0 and 2.5 (h/dp; 1.3 is usual)",
+            ));
+        }
+        positive("sph.sound_speed", s.sound_speed)?;
+        non_negative("sph.viscosity_alpha", s.viscosity_alpha)?;
+        positive("sph.boundary_force_coefficient", s.boundary_force_coefficient)?;
+        positive("sph.boundary_spacing", s.boundary_spacing)?;
+        if !(s.courant_factor.is_finite() && s.courant_factor > 0.0 && s.courant_factor <= 1.0) {
+            return Err(invalid(
+                "sph.courant_factor",
+                s.courant_factor,
+                "must be in (0, 1] (1 is the paper's criterion, 0.25 the stable default)",
+            ));
+        }
+        let smoothing_length = s.particle_spacing * s.smoothing_ratio;
+        if s.boundary_spacing > 2.0 * smoothing_length {
+            return Err(invalid(
+                "sph.boundary_spacing",
+                s.boundary_spacing,
+                format!(
+                    "must be at most the kernel support 2h = {} m, or liquid leaks between boundary particles",
+                    2.0 * smoothing_length
+                ),
+            ));
+        }
+        // The walls repel up to 2h from each side: a narrower tank has no interior left.
+        if t.breadth < 10.0 * s.particle_spacing {
+            return Err(invalid(
+                "tank.breadth",
+                t.breadth,
+                format!(
+                    "does not fit the resolution: must be at least 10 particle spacings ({} m)",
+                    10.0 * s.particle_spacing
+                ),
+            ));
+        }
+        let m = &self.motion;
+        if !(m.roll_amplitude_deg.is_finite() && m.roll_amplitude_deg.abs() < 45.0) {
+            return Err(invalid(
+                "motion.roll_amplitude_deg",
+                m.roll_amplitude_deg,
+                "must be a finite angle below 45 degrees",
+            ));
+        }
+        positive("motion.omega", m.omega)?;
+        non_negative("motion.ramp_periods", m.ramp_periods)?;
+        positive("motion.periods", m.periods)?;
+        non_negative("motion.transient_periods", m.transient_periods)?;
+        if m.transient_periods + 1.0 > m.periods + 1e-9 {
+            return Err(invalid(
+                "motion.transient_periods",
+                m.transient_periods,
+                format!(
+                    "must leave at least one whole period to analyse: at most motion.periods − 1 = {}",
+                    m.periods - 1.0
+                ),
+            ));
+        }
+        if m.ramp_periods > m.transient_periods + 1e-9 {
+            return Err(invalid(
+                "motion.ramp_periods",
+                m.ramp_periods,
+                format!(
+                    "must not exceed motion.transient_periods = {}: the ramp is not a steady response",
+                    m.transient_periods
+                ),
+            ));
+        }
+        non_negative("run.settling_time", self.run.settling_time)?;
+        non_negative("run.output_interval", self.run.output_interval)?;
+        Ok(())
+    }
+
+    /// The tank shape in tank coordinates.
+    pub fn tank_shape(&self) -> TankShape {
+        TankShape {
+            breadth: self.tank.breadth,
+            height: self.tank.height,
+            bottom_above_axis: self.tank.bottom_above_axis,
+        }
+    }
+
+    /// Smoothing length h = (h/dp)·dp (m).
+    pub fn smoothing_length(&self) -> Real {
+        self.sph.particle_spacing * self.sph.smoothing_ratio
+    }
+
+    /// Roll amplitude θa (rad).
+    pub fn roll_amplitude(&self) -> Real {
+        self.motion.roll_amplitude_deg.to_radians()
+    }
+
+    /// Roll period 2π/ω (s).
+    pub fn period(&self) -> Real {
+        2.0 * std::f64::consts::PI / self.motion.omega
+    }
+
+    /// Linear first sloshing frequency ω_1 of the tank and depth (rad/s).
+    pub fn first_sloshing_frequency(&self) -> Real {
+        crate::geometry::sloshing_frequency(1, self.tank.breadth, self.liquid.depth)
+    }
+
+    /// A copy with another roll frequency, keeping every other field.
+    pub fn with_omega(&self, omega: Real) -> Case {
+        let mut case = self.clone();
+        case.motion.omega = omega;
+        case
+    }
+
+    /// A stable hash of the case's TOML text (FNV-1a, 64 bit), to tell results of different
+    /// cases apart.
+    pub fn fingerprint(&self) -> u64 {
+        self.to_toml().bytes().fold(0xcbf29ce484222325, |h, b| {
+            (h ^ b as u64).wrapping_mul(0x100000001b3)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_case_is_the_papers() {
+        let case = Case::paper();
+        assert_eq!(case.tank.breadth, 0.64);
+        assert_eq!(case.tank.height, 0.14);
+        assert_eq!(case.tank.width, 0.252);
+        assert_eq!(case.tank.bottom_above_axis, 0.10);
+        assert_eq!(case.liquid.depth, 0.03);
+        assert_eq!(case.motion.roll_amplitude_deg, 6.0);
+        assert_eq!(case.sph.sound_speed, 25.0);
+    }
+
+    #[test]
+    fn case_round_trips_through_toml() {
+        let case = Case::paper();
+        assert_eq!(Case::from_toml(&case.to_toml()).unwrap(), case);
+    }
+}

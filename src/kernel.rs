@@ -1,0 +1,189 @@
+//! Cubic spline kernel (Monaghan 1992, 2005) in 2D, and the repulsive boundary-force profile
+//! of the paper (eqs. 9-11, after Gray 2001).
+
+use crate::Real;
+use std::f64::consts::PI;
+
+/// 2D normalisation of the cubic spline, σ = 10/(7π) (Monaghan 2005, eq. 2.6 in 2D).
+const SIGMA_2D: Real = 10.0 / (7.0 * PI);
+
+/// Cubic spline kernel W(r, h) with compact support 2h, used in eqs. (2)-(5).
+#[derive(Debug, Clone, Copy)]
+pub struct CubicSpline {
+    smoothing_length: Real,
+    /// σ/h², the factor in front of W.
+    value_factor: Real,
+    /// σ/h³, the factor in front of dW/dr.
+    gradient_factor: Real,
+}
+
+impl CubicSpline {
+    /// Kernel with smoothing length `smoothing_length` (m).
+    pub fn new(smoothing_length: Real) -> Self {
+        let h = smoothing_length;
+        Self {
+            smoothing_length: h,
+            value_factor: SIGMA_2D / (h * h),
+            gradient_factor: SIGMA_2D / (h * h * h),
+        }
+    }
+
+    /// Smoothing length h (m).
+    pub fn smoothing_length(&self) -> Real {
+        self.smoothing_length
+    }
+
+    /// Support radius 2h (m): W and its gradient vanish beyond it.
+    pub fn support_radius(&self) -> Real {
+        2.0 * self.smoothing_length
+    }
+
+    /// W(r) (1/m²): σ/h² [1 − 3/2 q² + 3/4 q³] for q < 1, σ/h² (2 − q)³/4 for 1 ≤ q < 2, q = r/h.
+    pub fn value(&self, distance: Real) -> Real {
+        let q = distance / self.smoothing_length;
+        if q < 1.0 {
+            self.value_factor * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+        } else if q < 2.0 {
+            let s = 2.0 - q;
+            self.value_factor * 0.25 * s * s * s
+        } else {
+            0.0
+        }
+    }
+
+    /// dW/dr (1/m³), the radial derivative; ∇_i W_ij = (r_ij/|r_ij|) dW/dr.
+    pub fn derivative(&self, distance: Real) -> Real {
+        let q = distance / self.smoothing_length;
+        if q < 1.0 {
+            self.gradient_factor * (-3.0 * q + 2.25 * q * q)
+        } else if q < 2.0 {
+            let s = 2.0 - q;
+            -self.gradient_factor * 0.75 * s * s
+        } else {
+            0.0
+        }
+    }
+
+    /// (dW/dr)/r (1/m⁴), so that ∇_i W_ij = r_ij · this; finite at r = 0.
+    pub fn derivative_over_distance(&self, distance: Real) -> Real {
+        let q = distance / self.smoothing_length;
+        let h = self.smoothing_length;
+        if q < 1.0 {
+            self.gradient_factor / h * (-3.0 + 2.25 * q)
+        } else if q < 2.0 {
+            let s = 2.0 - q;
+            -self.gradient_factor * 0.75 * s * s / distance
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Dimensionless profile of the boundary repulsion, eq. (9) without the factor f:
+/// 2/3 for u < 2/3, 2u − 3/2 u² for 2/3 ≤ u ≤ 1, (2 − u)²/2 for 1 < u ≤ 2, 0 beyond.
+/// Distances at or behind the wall (u ≤ 0) get the plateau value, pushing the particle back.
+pub fn boundary_profile(u: Real) -> Real {
+    if u < 2.0 / 3.0 {
+        2.0 / 3.0
+    } else if u <= 1.0 {
+        2.0 * u - 1.5 * u * u
+    } else if u <= 2.0 {
+        let s = 2.0 - u;
+        0.5 * s * s
+    } else {
+        0.0
+    }
+}
+
+/// Tangential weight of eq. (11): P = ½(1 + cos(π r∥/Δp)) for r∥ < Δp, 0 beyond, so that the
+/// weights of equally spaced boundary particles along a straight wall sum to one.
+pub fn tangential_weight(tangential_distance: Real, boundary_spacing: Real) -> Real {
+    let r = tangential_distance.abs();
+    if r < boundary_spacing {
+        0.5 * (1.0 + (PI * r / boundary_spacing).cos())
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ∫W dA over the support by the midpoint rule in polar coordinates.
+    fn radial_integral(kernel: &CubicSpline, f: impl Fn(Real) -> Real) -> Real {
+        let n = 200_000;
+        let dr = kernel.support_radius() / n as Real;
+        (0..n)
+            .map(|k| {
+                let r = (k as Real + 0.5) * dr;
+                f(r) * 2.0 * PI * r * dr
+            })
+            .sum()
+    }
+
+    #[test]
+    fn kernel_integrates_to_one() {
+        for h in [0.001, 0.0035, 0.1] {
+            let kernel = CubicSpline::new(h);
+            let integral = radial_integral(&kernel, |r| kernel.value(r));
+            // Midpoint rule with 2e5 intervals: error ~1e-10, far below the 1e-6 asked.
+            assert!((integral - 1.0).abs() < 1e-6, "h = {h}: ∫W = {integral}");
+        }
+    }
+
+    #[test]
+    fn kernel_has_compact_support_and_is_positive() {
+        let kernel = CubicSpline::new(0.01);
+        assert_eq!(kernel.value(0.02), 0.0);
+        assert_eq!(kernel.derivative(0.0200001), 0.0);
+        for k in 0..200 {
+            let r = k as Real * 1e-4;
+            assert!(kernel.value(r) > 0.0);
+            assert!(kernel.derivative(r) <= 0.0);
+        }
+    }
+
+    #[test]
+    fn gradient_matches_finite_difference() {
+        let kernel = CubicSpline::new(0.0035);
+        let step = 1e-8;
+        for k in 1..140 {
+            let r = k as Real * 5e-5;
+            let fd = (kernel.value(r + step) - kernel.value(r - step)) / (2.0 * step);
+            let exact = kernel.derivative(r);
+            // Central difference error ~ step² W''' ≈ 1e-16·1e9: relative 1e-5 is ample.
+            assert!(
+                (fd - exact).abs() <= 1e-5 * exact.abs().max(1e3),
+                "r = {r}: fd {fd} vs {exact}"
+            );
+            let over = kernel.derivative_over_distance(r) * r;
+            assert!((over - exact).abs() <= 1e-9 * exact.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn boundary_profile_is_continuous() {
+        for u0 in [2.0 / 3.0, 1.0, 2.0] {
+            let eps = 1e-9;
+            let jump = (boundary_profile(u0 + eps) - boundary_profile(u0 - eps)).abs();
+            // A continuous piecewise polynomial with slopes ≤ 2 moves ≤ 4e-9 over 2e-9.
+            assert!(jump < 1e-8, "jump {jump} at u = {u0}");
+        }
+        assert_eq!(boundary_profile(2.5), 0.0);
+        assert_eq!(boundary_profile(-0.1), 2.0 / 3.0);
+    }
+
+    #[test]
+    fn tangential_weights_sum_to_one_along_a_wall() {
+        let spacing = 0.003;
+        for k in 0..50 {
+            let position = k as Real * spacing / 50.0;
+            let sum: Real = (-10..=10)
+                .map(|a| tangential_weight(position - a as Real * spacing, spacing))
+                .sum();
+            // ½(1+cos) of two neighbours adds to 1 exactly up to rounding.
+            assert!((sum - 1.0).abs() < 1e-12, "sum {sum} at {position}");
+        }
+    }
+}

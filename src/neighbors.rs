@@ -1,0 +1,155 @@
+//! Uniform cell-linked list rebuilt by a counting sort: O(N) construction, and every neighbour
+//! within one cell size found in the 3×3 block of cells around a point.
+
+use crate::Real;
+
+/// Particles binned into square cells of side `cell_size` covering their bounding box.
+/// `sorted` lists particle indices cell by cell (row-major, x fastest), `cell_start[c]..
+/// cell_start[c+1]` being the slice of cell c.
+#[derive(Debug, Clone, Default)]
+pub struct CellList {
+    cell_size: Real,
+    origin: [Real; 2],
+    columns: usize,
+    rows: usize,
+    cell_start: Vec<usize>,
+    sorted: Vec<usize>,
+    cell_of: Vec<usize>,
+    cursor: Vec<usize>,
+}
+
+impl CellList {
+    /// An empty list whose cells have side `cell_size` (m), at least the interaction range.
+    pub fn new(cell_size: Real) -> Self {
+        Self {
+            cell_size,
+            ..Self::default()
+        }
+    }
+
+    /// Cell side (m).
+    pub fn cell_size(&self) -> Real {
+        self.cell_size
+    }
+
+    /// Bins the points (x[k], y[k]). Buffers are reused: no allocation once sizes are stable.
+    pub fn build(&mut self, x: &[Real], y: &[Real]) {
+        let n = x.len();
+        let (mut x_min, mut y_min) = (Real::INFINITY, Real::INFINITY);
+        let (mut x_max, mut y_max) = (Real::NEG_INFINITY, Real::NEG_INFINITY);
+        for k in 0..n {
+            x_min = x_min.min(x[k]);
+            x_max = x_max.max(x[k]);
+            y_min = y_min.min(y[k]);
+            y_max = y_max.max(y[k]);
+        }
+        if n == 0 {
+            (x_min, x_max, y_min, y_max) = (0.0, 0.0, 0.0, 0.0);
+        }
+        self.origin = [x_min, y_min];
+        self.columns = ((x_max - x_min) / self.cell_size) as usize + 1;
+        self.rows = ((y_max - y_min) / self.cell_size) as usize + 1;
+        let cells = self.columns * self.rows;
+        self.cell_start.clear();
+        self.cell_start.resize(cells + 1, 0);
+        self.cell_of.resize(n, 0);
+        for k in 0..n {
+            let c = self.cell_index(x[k], y[k]);
+            self.cell_of[k] = c;
+            self.cell_start[c + 1] += 1;
+        }
+        for c in 0..cells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.sorted.resize(n, 0);
+        // Counting sort, stable: particles keep their relative order inside a cell.
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.cell_start);
+        for (k, &cell) in self.cell_of.iter().enumerate() {
+            let slot = &mut self.cursor[cell];
+            self.sorted[*slot] = k;
+            *slot += 1;
+        }
+    }
+
+    /// Particle indices in cell order: permuting the particles by it makes them contiguous per cell.
+    pub fn sorted_order(&self) -> &[usize] {
+        &self.sorted
+    }
+
+    /// After the particles were permuted by `sorted_order()`, the list indexes them directly.
+    pub fn mark_permuted(&mut self) {
+        for (k, slot) in self.sorted.iter_mut().enumerate() {
+            *slot = k;
+        }
+    }
+
+    fn cell_coordinates(&self, x: Real, y: Real) -> (usize, usize) {
+        // Points outside the box are clamped to the edge cells; distances are checked by callers.
+        let cx = ((x - self.origin[0]) / self.cell_size).max(0.0) as usize;
+        let cy = ((y - self.origin[1]) / self.cell_size).max(0.0) as usize;
+        (cx.min(self.columns - 1), cy.min(self.rows - 1))
+    }
+
+    fn cell_index(&self, x: Real, y: Real) -> usize {
+        let (cx, cy) = self.cell_coordinates(x, y);
+        cy * self.columns + cx
+    }
+
+    /// Calls `visit(k)` for every particle k in the 3×3 cells around (x, y): a superset of those
+    /// within one cell size, in a fixed order.
+    #[inline]
+    pub fn for_each_candidate(&self, x: Real, y: Real, mut visit: impl FnMut(usize)) {
+        if self.sorted.is_empty() {
+            return;
+        }
+        let (cx, cy) = self.cell_coordinates(x, y);
+        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.columns - 1));
+        let (y0, y1) = (cy.saturating_sub(1), (cy + 1).min(self.rows - 1));
+        for row in y0..=y1 {
+            // Cells x0..=x1 of a row are contiguous in `sorted`.
+            let start = self.cell_start[row * self.columns + x0];
+            let end = self.cell_start[row * self.columns + x1 + 1];
+            for &k in &self.sorted[start..end] {
+                visit(k);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_exactly_the_brute_force_neighbours() {
+        let mut seed: u64 = 42;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as Real / (1u64 << 53) as Real
+        };
+        let n = 2000;
+        let x: Vec<Real> = (0..n).map(|_| next() * 0.7 - 0.3).collect();
+        let y: Vec<Real> = (0..n).map(|_| next() * 0.2 + 0.1).collect();
+        let range = 0.009;
+        let mut list = CellList::new(range);
+        list.build(&x, &y);
+        for i in (0..n).step_by(7) {
+            let mut found = Vec::new();
+            list.for_each_candidate(x[i], y[i], |k| {
+                if (x[k] - x[i]).powi(2) + (y[k] - y[i]).powi(2) < range * range {
+                    found.push(k);
+                }
+            });
+            found.sort();
+            let brute: Vec<usize> = (0..n)
+                .filter(|&k| (x[k] - x[i]).powi(2) + (y[k] - y[i]).powi(2) < range * range)
+                .collect();
+            assert_eq!(found, brute, "particle {i}");
+        }
+        // The order is a permutation.
+        let mut order = list.sorted_order().to_vec();
+        order.sort();
+        assert_eq!(order, (0..n).collect::<Vec<_>>());
+    }
+}

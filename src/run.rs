@@ -1,0 +1,169 @@
+//! One forced-roll run of a case: settling, the motion, and the first-harmonic analysis of the
+//! moment, with an observer that receives every step (for output files and progress).
+
+use crate::analysis::{response, whole_period_window, AnalysisError, Response};
+use crate::case::Case;
+use crate::loads::Loads;
+use crate::motion::Pose;
+use crate::solver::{Simulation, SimulationError};
+use crate::Real;
+
+/// One sample of the time series, at the start t_n of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time since the motion started (s).
+    pub time: Real,
+    /// Tank pose (roll angle and rate).
+    pub pose: Pose,
+    /// Loads of the liquid on the tank, per unit width.
+    pub loads: Loads,
+    /// Time step taken from this sample (s).
+    pub dt: Real,
+}
+
+/// Receives the run as it goes. Errors stop the run.
+pub trait Observer {
+    /// Called after every step of the motion phase with the sample at the step's start and
+    /// the state at its end.
+    fn step(&mut self, sample: &Sample, simulation: &Simulation) -> std::io::Result<()>;
+    /// Called after every step (settling included) with the time reached and the final time.
+    fn progress(&mut self, _time: Real, _start: Real, _end: Real) {}
+}
+
+/// An observer that ignores everything.
+pub struct Silent;
+
+impl Observer for Silent {
+    fn step(&mut self, _: &Sample, _: &Simulation) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The simulation became invalid.
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    /// The analysis could not be done.
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+    /// An output could not be written.
+    #[error("writing output: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Outcome of a run: the first-harmonic response and how the run went.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// First harmonics of the moment per unit width and of the angle, and the lag.
+    pub response: Response,
+    /// Out-of-plane width (m): tank moment = moment per unit width × width.
+    pub width: Real,
+    /// Steps taken during settling.
+    pub settling_steps: u64,
+    /// Settling duration (s).
+    pub settling_time: Real,
+    /// Largest particle speed at the end of settling (m/s).
+    pub settling_residual_speed: Real,
+    /// Steps taken during the motion.
+    pub steps: u64,
+    /// Mean time step during the motion (s).
+    pub mean_dt: Real,
+    /// Number of fluid particles.
+    pub fluid_particles: usize,
+    /// Number of boundary particles.
+    pub boundary_particles: usize,
+    /// The moment samples (time s, angle rad, moment N·m/m), every step.
+    pub times: Vec<Real>,
+    /// Roll angle at each sample (rad).
+    pub angles: Vec<Real>,
+    /// Moment per unit width at each sample (N·m/m).
+    pub moments: Vec<Real>,
+}
+
+impl RunResult {
+    /// First-harmonic amplitude of the tank moment (N·m), the 2D amplitude times the width.
+    pub fn tank_moment_amplitude(&self) -> Real {
+        self.response.moment.amplitude * self.width
+    }
+}
+
+/// Largest particle speed (m/s).
+pub fn max_speed(simulation: &Simulation) -> Real {
+    let f = &simulation.fluid;
+    f.vx.iter()
+        .zip(&f.vy)
+        .map(|(u, v)| u.hypot(*v))
+        .fold(0.0, Real::max)
+}
+
+/// Runs the settling phase (tank still, velocities damped) until t = 0.
+pub fn settle(
+    simulation: &mut Simulation,
+    end: Real,
+    observer: &mut dyn Observer,
+) -> Result<(), SimulationError> {
+    let start = simulation.settling_start();
+    while simulation.time() < 0.0 {
+        simulation.step(-simulation.time())?;
+        observer.progress(simulation.time(), start, end);
+    }
+    Ok(())
+}
+
+/// Runs a validated case end to end: settling, `case.motion.periods` periods of roll, and the
+/// first-harmonic analysis over the whole periods after `case.motion.transient_periods`.
+pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, RunError> {
+    let mut simulation = Simulation::new(case);
+    let end = case.motion.periods * case.period();
+    settle(&mut simulation, end, observer)?;
+    let settling_steps = simulation.steps();
+    let settling_residual_speed = max_speed(&simulation);
+    let (mut times, mut angles, mut moments) = (Vec::new(), Vec::new(), Vec::new());
+    let start = simulation.settling_start();
+    loop {
+        let remaining = end - simulation.time();
+        if remaining <= 1e-12 * end {
+            break;
+        }
+        let report = simulation.step(remaining)?;
+        let sample = Sample {
+            time: report.time,
+            pose: report.pose,
+            loads: report.loads,
+            dt: report.dt,
+        };
+        times.push(sample.time);
+        angles.push(sample.pose.angle);
+        moments.push(sample.loads.moment);
+        observer.step(&sample, &simulation)?;
+        observer.progress(simulation.time(), start, end);
+    }
+    let (pose, loads) = simulation.current_loads();
+    times.push(simulation.time());
+    angles.push(pose.angle);
+    moments.push(loads.moment);
+    let steps = simulation.steps() - settling_steps;
+    let window = whole_period_window(
+        0.0,
+        *times.last().unwrap_or(&0.0),
+        case.motion.omega,
+        case.motion.transient_periods,
+    )?;
+    let response = response(&times, &angles, &moments, case.motion.omega, window)?;
+    Ok(RunResult {
+        response,
+        width: case.tank.width,
+        settling_steps,
+        settling_time: case.run.settling_time,
+        settling_residual_speed,
+        steps,
+        mean_dt: end / steps.max(1) as Real,
+        fluid_particles: simulation.fluid.len(),
+        boundary_particles: simulation.boundary.len(),
+        times,
+        angles,
+        moments,
+    })
+}

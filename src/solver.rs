@@ -1,0 +1,547 @@
+//! The weakly compressible SPH solver: rates of eqs. (4)-(5) with the boundary force of
+//! eqs. (9)-(11), and the predictor-corrector leap-frog of Monaghan (1989) as used by Gray (2001),
+//! with the paper's three time-step criteria (section 3.5).
+
+use crate::boundary::{BoundaryParticles, RepulsiveForce};
+use crate::case::Case;
+use crate::eos::Tait;
+use crate::geometry::TankShape;
+use crate::kernel::CubicSpline;
+use crate::loads::{BoundaryReaction, Loads};
+use crate::motion::{HarmonicRoll, Pose};
+use crate::neighbors::CellList;
+use crate::particles::FluidParticles;
+use crate::viscosity::ArtificialViscosity;
+use crate::{Real, GRAVITY};
+use rayon::prelude::*;
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimulationError {
+    /// A fluid particle crossed a wall.
+    #[error(
+        "at t = {time:.6} s fluid particle {particle} left the tank: tank coordinates ({x:.5}, {y:.5}) m are outside x in [{x_min}, {x_max}], y in [{y_min}, {y_max}]"
+    )]
+    ParticleLeftTank {
+        /// Simulated time (s).
+        time: Real,
+        /// Particle id (its index in the initial lattice).
+        particle: u32,
+        /// Tank-frame x (m).
+        x: Real,
+        /// Tank-frame y (m).
+        y: Real,
+        /// Tank interior bounds (m).
+        x_min: Real,
+        /// Tank interior bounds (m).
+        x_max: Real,
+        /// Tank interior bounds (m).
+        y_min: Real,
+        /// Tank interior bounds (m).
+        y_max: Real,
+    },
+    /// A density, velocity or position became NaN or infinite.
+    #[error("at t = {time:.6} s fluid particle {particle} has a non-finite {quantity} ({value})")]
+    NonFinite {
+        /// Simulated time (s).
+        time: Real,
+        /// Particle id.
+        particle: u32,
+        /// Which quantity.
+        quantity: &'static str,
+        /// Its value.
+        value: Real,
+    },
+    /// The boundary criterion drove the time step to a vanishing value.
+    #[error(
+        "at t = {time:.6} s the time step collapsed to {dt:.3e} s (a particle is {distance:.3e} m from a wall): the run is unstable"
+    )]
+    TimeStepCollapsed {
+        /// Simulated time (s).
+        time: Real,
+        /// The step (s).
+        dt: Real,
+        /// Smallest normal distance to a boundary particle (m).
+        distance: Real,
+    },
+}
+
+/// Time derivatives and wall reactions of one fluid particle.
+#[derive(Debug, Clone, Copy, Default)]
+struct Rates {
+    ax: Real,
+    ay: Real,
+    density_rate: Real,
+    reaction: BoundaryReaction,
+    /// Smallest normal distance to an interacting boundary particle (m), for Δt_3.
+    nearest_wall: Real,
+}
+
+/// The constants of the rate equations.
+#[derive(Debug, Clone, Copy)]
+struct Physics {
+    kernel: CubicSpline,
+    eos: Tait,
+    viscosity: ArtificialViscosity,
+    wall: RepulsiveForce,
+    support_squared: Real,
+}
+
+/// The three criteria of section 3.5, in seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeStepLimits {
+    /// Gravity: Δt_1 = 0.5 √(h/g).
+    pub gravity: Real,
+    /// Viscous (Courant): Δt_2 = C · 2h / (c_s (2 + α)), C the case's `courant_factor`
+    /// (the paper prints no factor; see `SphSection::courant_factor`).
+    pub viscous: Real,
+    /// Boundary: Δt_3 = 0.5 min r⊥ / √(0.01 c_s²) (infinite with no particle near a wall).
+    pub boundary: Real,
+}
+
+impl TimeStepLimits {
+    /// The step taken: the smallest criterion.
+    pub fn step(&self) -> Real {
+        self.gravity.min(self.viscous).min(self.boundary)
+    }
+}
+
+/// What one time step reports: the state at its start t_n (the time-series sample).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// t_n (s); negative during settling, 0 when the motion starts.
+    pub time: Real,
+    /// Tank pose at t_n.
+    pub pose: Pose,
+    /// Loads of the liquid on the tank at t_n, per unit width.
+    pub loads: Loads,
+    /// Step taken from t_n (s).
+    pub dt: Real,
+    /// The criteria at t_n.
+    pub limits: TimeStepLimits,
+}
+
+/// Velocity relaxation rate during settling, in units of √(g/dp), the frequency of gravity waves
+/// at the particle scale: slower free-surface modes settle instead of being frozen. The rate is
+/// held over the first part of settling and decays linearly to zero at t = 0.
+const SETTLING_DAMPING: Real = 1.0;
+
+/// Fraction of the settling time with full damping before its linear decay.
+const SETTLING_HOLD: Real = 0.5;
+
+/// A time step below this fraction of the viscous criterion is reported as a collapse.
+const MIN_STEP_FRACTION: Real = 1e-3;
+
+/// State and buffers of one simulation. Time runs from −settling_time (tank still, damped) to 0,
+/// where the motion starts.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    physics: Physics,
+    motion: HarmonicRoll,
+    tank: TankShape,
+    settling_time: Real,
+    settling_damping_rate: Real,
+    gravity_step: Real,
+    viscous_step: Real,
+    boundary_step_factor: Real,
+    /// Fluid particles (earth frame).
+    pub fluid: FluidParticles,
+    /// Boundary particles (tank frame and current earth frame).
+    pub boundary: BoundaryParticles,
+    time: Real,
+    steps: u64,
+    fluid_cells: CellList,
+    boundary_cells: CellList,
+    rates: Vec<Rates>,
+    start_x: Vec<Real>,
+    start_y: Vec<Real>,
+    start_vx: Vec<Real>,
+    start_vy: Vec<Real>,
+    start_density: Vec<Real>,
+    scratch: Vec<Real>,
+}
+
+impl Simulation {
+    /// Builds the initial state of a validated case: a lattice filling the liquid rectangle with
+    /// hydrostatic densities (inverse of eq. 8), at rest, the tank upright.
+    pub fn new(case: &Case) -> Self {
+        let h = case.smoothing_length();
+        let kernel = CubicSpline::new(h);
+        let eos = Tait::new(case.liquid.density, case.sph.sound_speed);
+        let viscosity = ArtificialViscosity {
+            alpha: case.sph.viscosity_alpha,
+            sound_speed: case.sph.sound_speed,
+            smoothing_length: h,
+        };
+        let wall = RepulsiveForce::new(
+            h,
+            case.sph.sound_speed,
+            case.sph.boundary_force_coefficient,
+        );
+        let tank = case.tank_shape();
+        let boundary = BoundaryParticles::for_tank(&tank, case.sph.boundary_spacing);
+        let fluid = Self::initial_lattice(case, &eos);
+        let n = fluid.len();
+        let max_spacing = boundary.spacing.iter().cloned().fold(0.0, Real::max);
+        let f = case.sph.boundary_force_coefficient * case.sph.sound_speed.powi(2);
+        let mut sim = Self {
+            physics: Physics {
+                kernel,
+                eos,
+                viscosity,
+                wall,
+                support_squared: kernel.support_radius().powi(2),
+            },
+            motion: HarmonicRoll {
+                amplitude: case.roll_amplitude(),
+                omega: case.motion.omega,
+                ramp_duration: case.motion.ramp_periods * case.period(),
+            },
+            tank,
+            settling_time: case.run.settling_time,
+            settling_damping_rate: SETTLING_DAMPING * (GRAVITY / case.sph.particle_spacing).sqrt(),
+            gravity_step: 0.5 * (h / GRAVITY).sqrt(),
+            viscous_step: case.sph.courant_factor * 2.0 * h
+                / (case.sph.sound_speed * (2.0 + case.sph.viscosity_alpha)),
+            boundary_step_factor: 0.5 / f.sqrt(),
+            fluid,
+            boundary,
+            time: -case.run.settling_time,
+            steps: 0,
+            fluid_cells: CellList::new(kernel.support_radius()),
+            // A wall particle interacts out to r⊥ < 2h and r∥ < Δp.
+            boundary_cells: CellList::new(
+                (kernel.support_radius().powi(2) + max_spacing.powi(2)).sqrt(),
+            ),
+            rates: vec![Rates::default(); n],
+            start_x: vec![0.0; n],
+            start_y: vec![0.0; n],
+            start_vx: vec![0.0; n],
+            start_vy: vec![0.0; n],
+            start_density: vec![0.0; n],
+            scratch: Vec::with_capacity(n),
+        };
+        sim.boundary.place(&Pose::UPRIGHT);
+        sim
+    }
+
+    /// Distance (m) from a wall at which the repulsion of eq. (9) carries the hydrostatic load of
+    /// the bottom row, f/h·F_b(u) = g·depth/dp: the lattice starts there so that settling is short.
+    pub fn wall_standoff(case: &Case) -> Real {
+        let h = case.smoothing_length();
+        let f = case.sph.boundary_force_coefficient * case.sph.sound_speed.powi(2);
+        let needed = GRAVITY * case.liquid.depth / case.sph.particle_spacing * h / f;
+        // Invert the decreasing profile on [2/3, 2] by bisection; the plateau caps it at u = 2/3.
+        let (mut low, mut high) = (2.0 / 3.0, 2.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (low + high);
+            if crate::kernel::boundary_profile(mid) > needed {
+                low = mid;
+            } else {
+                high = mid;
+            }
+        }
+        0.5 * (low + high) * h
+    }
+
+    /// A lattice of whole columns and rows of the nominal spacing dp, its outer particles at the
+    /// wall standoff, stretched so that it keeps the liquid's area B·depth (each particle carries
+    /// ρ0·B·depth/N); densities are hydrostatic below the lattice's own free surface.
+    fn initial_lattice(case: &Case, eos: &Tait) -> FluidParticles {
+        let dp = case.sph.particle_spacing;
+        let (breadth, depth) = (case.tank.breadth, case.liquid.depth);
+        let columns = (breadth / dp).round().max(2.0) as usize;
+        let rows = (depth / dp).round().max(2.0) as usize;
+        let standoff = Self::wall_standoff(case).min(0.25 * breadth);
+        let dx = (breadth - 2.0 * standoff) / (columns - 1) as Real;
+        let dy = breadth * depth / ((columns * rows) as Real * dx);
+        let rho0 = case.liquid.density;
+        let surface = standoff + (rows as Real - 0.5) * dy;
+        let mut fluid = FluidParticles::default();
+        for row in 0..rows {
+            let height = standoff + row as Real * dy;
+            let pressure = rho0 * GRAVITY * (surface - height);
+            let density = eos.density(pressure);
+            for column in 0..columns {
+                let x = -0.5 * breadth + standoff + column as Real * dx;
+                let y = case.tank.bottom_above_axis + height;
+                fluid.push([x, y], density, pressure, rho0 * breadth * depth / (columns * rows) as Real);
+            }
+        }
+        fluid
+    }
+
+    /// Current time (s).
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Time at which the motion starts (0); before it the tank is still and velocities damped.
+    pub fn settling_start(&self) -> Real {
+        -self.settling_time
+    }
+
+    /// The prescribed motion.
+    pub fn motion(&self) -> &HarmonicRoll {
+        &self.motion
+    }
+
+    /// The tank shape.
+    pub fn tank(&self) -> &TankShape {
+        &self.tank
+    }
+
+    /// Smoothing length h (m).
+    pub fn smoothing_length(&self) -> Real {
+        self.physics.kernel.smoothing_length()
+    }
+
+    /// Tank pose at time `t` (upright during settling).
+    pub fn pose_at(&self, t: Real) -> Pose {
+        self.motion.pose(t)
+    }
+
+    /// Replaces the motion (e.g. to hold the tank at a fixed tilt or stop it).
+    pub fn set_motion(&mut self, motion: HarmonicRoll) {
+        self.motion = motion;
+    }
+
+    /// Advances one step of at most `max_dt` seconds; reports the state at the step's start.
+    pub fn step(&mut self, max_dt: Real) -> Result<StepReport, SimulationError> {
+        self.step_with_pose(max_dt, &|sim, t| sim.motion.pose(t))
+    }
+
+    /// As `step`, with the tank pose given by `pose_of(self, t)` instead of the case's motion.
+    pub fn step_with_pose(
+        &mut self,
+        max_dt: Real,
+        pose_of: &dyn Fn(&Simulation, Real) -> Pose,
+    ) -> Result<StepReport, SimulationError> {
+        let t = self.time;
+        // Keep particles in cell order for locality; the list then indexes them directly.
+        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
+        self.fluid
+            .permute(self.fluid_cells.sorted_order(), &mut self.scratch);
+        self.fluid_cells.mark_permuted();
+        let pose = pose_of(self, t);
+        let (loads, nearest_wall) = self.evaluate(&pose);
+        let limits = TimeStepLimits {
+            gravity: self.gravity_step,
+            viscous: self.viscous_step,
+            boundary: self.boundary_step_factor * nearest_wall,
+        };
+        let dt = limits.step().min(max_dt);
+        if limits.step() < MIN_STEP_FRACTION * self.viscous_step {
+            return Err(SimulationError::TimeStepCollapsed {
+                time: t,
+                dt: limits.step(),
+                distance: nearest_wall,
+            });
+        }
+        let half = 0.5 * dt;
+        let n = self.fluid.len();
+        self.start_x.copy_from_slice(&self.fluid.x);
+        self.start_y.copy_from_slice(&self.fluid.y);
+        self.start_vx.copy_from_slice(&self.fluid.vx);
+        self.start_vy.copy_from_slice(&self.fluid.vy);
+        self.start_density.copy_from_slice(&self.fluid.density);
+        // Predictor: rates at t_n carry the state to t_n + dt/2.
+        for k in 0..n {
+            let r = &self.rates[k];
+            self.fluid.x[k] = self.start_x[k] + half * self.start_vx[k];
+            self.fluid.y[k] = self.start_y[k] + half * self.start_vy[k];
+            self.fluid.vx[k] = self.start_vx[k] + half * r.ax;
+            self.fluid.vy[k] = self.start_vy[k] + half * r.ay;
+            self.fluid.density[k] = self.start_density[k] + half * r.density_rate;
+        }
+        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
+        let pose_half = pose_of(self, t + half);
+        self.evaluate(&pose_half);
+        // Corrector at the half step with its own rates, then x^{n+1} = 2 x^{n+1/2} − x^n.
+        for k in 0..n {
+            let r = &self.rates[k];
+            let vx_half = self.start_vx[k] + half * r.ax;
+            let vy_half = self.start_vy[k] + half * r.ay;
+            self.fluid.x[k] = self.start_x[k] + dt * vx_half;
+            self.fluid.y[k] = self.start_y[k] + dt * vy_half;
+            self.fluid.vx[k] = self.start_vx[k] + dt * r.ax;
+            self.fluid.vy[k] = self.start_vy[k] + dt * r.ay;
+            self.fluid.density[k] = self.start_density[k] + dt * r.density_rate;
+        }
+        self.time = t + dt;
+        self.steps += 1;
+        if t < 0.0 {
+            // Settling: relax velocities, held then decaying linearly to zero at t = 0.
+            let remaining = -(t + half) / self.settling_time.max(dt);
+            let rate = self.settling_damping_rate * (remaining / (1.0 - SETTLING_HOLD)).min(1.0);
+            let factor = 1.0 / (1.0 + dt * rate.max(0.0));
+            for k in 0..n {
+                self.fluid.vx[k] *= factor;
+                self.fluid.vy[k] *= factor;
+            }
+        }
+        let end_pose = pose_of(self, self.time);
+        self.check(&end_pose)?;
+        Ok(StepReport {
+            time: t,
+            pose,
+            loads,
+            dt,
+            limits,
+        })
+    }
+
+    /// Loads on the tank in the current state, without stepping (e.g. the last sample of a run).
+    pub fn current_loads(&mut self) -> (Pose, Loads) {
+        let pose = self.motion.pose(self.time);
+        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
+        let (loads, _) = self.evaluate(&pose);
+        (pose, loads)
+    }
+
+    /// Places the walls for `pose`, updates pressures, and computes every particle's rates.
+    /// Returns the loads and the smallest wall distance. `fluid_cells` must be current.
+    fn evaluate(&mut self, pose: &Pose) -> (Loads, Real) {
+        self.boundary.place(pose);
+        self.boundary_cells
+            .build(&self.boundary.x, &self.boundary.y);
+        let eos = self.physics.eos;
+        for (p, rho) in self.fluid.pressure.iter_mut().zip(&self.fluid.density) {
+            *p = eos.pressure(*rho);
+        }
+        let fluid = &self.fluid;
+        let boundary = &self.boundary;
+        let fluid_cells = &self.fluid_cells;
+        let boundary_cells = &self.boundary_cells;
+        let physics = &self.physics;
+        self.rates
+            .par_iter_mut()
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, out)| {
+                *out = particle_rates(i, physics, fluid, fluid_cells, boundary, boundary_cells)
+            });
+        let loads = Loads::total(self.rates.iter().map(|r| r.reaction));
+        let nearest = self
+            .rates
+            .iter()
+            .map(|r| r.nearest_wall)
+            .fold(Real::INFINITY, Real::min);
+        (loads, nearest)
+    }
+
+    fn check(&self, pose: &Pose) -> Result<(), SimulationError> {
+        let [x_min, y_min] = [-0.5 * self.tank.breadth, self.tank.bottom_above_axis];
+        let [x_max, y_max] = [x_min + self.tank.breadth, y_min + self.tank.height];
+        let f = &self.fluid;
+        for k in 0..f.len() {
+            let fields = [
+                ("density", f.density[k]),
+                ("x velocity", f.vx[k]),
+                ("y velocity", f.vy[k]),
+                ("x position", f.x[k]),
+                ("y position", f.y[k]),
+            ];
+            if let Some((quantity, value)) = fields.into_iter().find(|(_, v)| !v.is_finite()) {
+                return Err(SimulationError::NonFinite {
+                    time: self.time,
+                    particle: f.id[k],
+                    quantity,
+                    value,
+                });
+            }
+            let [x, y] = pose.to_tank([f.x[k], f.y[k]]);
+            if x < x_min || x > x_max || y < y_min || y > y_max {
+                return Err(SimulationError::ParticleLeftTank {
+                    time: self.time,
+                    particle: f.id[k],
+                    x,
+                    y,
+                    x_min,
+                    x_max,
+                    y_min,
+                    y_max,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Rates of fluid particle i: continuity (eq. 4), momentum with artificial viscosity and gravity
+/// (eqs. 5-7), and the boundary repulsion (eqs. 9-11) with its reaction for the loads (eq. 12).
+/// Each particle writes only its own result, so threads need no locks and sums keep their order.
+#[inline]
+fn particle_rates(
+    i: usize,
+    physics: &Physics,
+    fluid: &FluidParticles,
+    fluid_cells: &CellList,
+    boundary: &BoundaryParticles,
+    boundary_cells: &CellList,
+) -> Rates {
+    let (xi, yi) = (fluid.x[i], fluid.y[i]);
+    let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
+    let rho_i = fluid.density[i];
+    let pressure_term_i = fluid.pressure[i] / (rho_i * rho_i);
+    let (mut ax, mut ay, mut density_rate) = (0.0, -GRAVITY, 0.0);
+    fluid_cells.for_each_candidate(xi, yi, |j| {
+        let dx = xi - fluid.x[j];
+        let dy = yi - fluid.y[j];
+        let r2 = dx * dx + dy * dy;
+        if r2 >= physics.support_squared || j == i {
+            return;
+        }
+        let grad = physics.kernel.derivative_over_distance(r2.sqrt());
+        let v_dot_r = (vxi - fluid.vx[j]) * dx + (vyi - fluid.vy[j]) * dy;
+        let m_j = fluid.mass[j];
+        let rho_j = fluid.density[j];
+        density_rate += m_j * v_dot_r * grad;
+        let pi_ij = physics
+            .viscosity
+            .pi(v_dot_r, r2, 0.5 * (rho_i + rho_j));
+        let coefficient =
+            m_j * (pressure_term_i + fluid.pressure[j] / (rho_j * rho_j) + pi_ij) * grad;
+        ax -= coefficient * dx;
+        ay -= coefficient * dy;
+    });
+    let m_i = fluid.mass[i];
+    let mut reaction = BoundaryReaction::default();
+    let mut nearest_wall = Real::INFINITY;
+    let range = physics.wall.range();
+    boundary_cells.for_each_candidate(xi, yi, |a| {
+        let rx = xi - boundary.x[a];
+        let ry = yi - boundary.y[a];
+        let (nx, ny) = (boundary.nx[a], boundary.ny[a]);
+        let normal = rx * nx + ry * ny;
+        if normal >= range || normal <= -range {
+            return;
+        }
+        let tangential = rx * ny - ry * nx;
+        let acceleration = physics
+            .wall
+            .acceleration(normal, tangential, boundary.spacing[a]);
+        if acceleration == 0.0 {
+            return;
+        }
+        ax += acceleration * nx;
+        ay += acceleration * ny;
+        let (fx, fy) = (m_i * acceleration * nx, m_i * acceleration * ny);
+        reaction.force_x += fx;
+        reaction.force_y += fy;
+        reaction.moment += boundary.x[a] * fy - boundary.y[a] * fx;
+        nearest_wall = nearest_wall.min(normal.max(0.0));
+    });
+    Rates {
+        ax,
+        ay,
+        density_rate,
+        reaction,
+        nearest_wall,
+    }
+}

@@ -1,0 +1,53 @@
+//! Monaghan artificial viscosity, eqs. (6)-(7) (Monaghan 1994, as used by Gray 2001).
+
+use crate::Real;
+
+/// Π_ij of eqs. (6)-(7): −α c_s μ_ij / ρ̄_ij with μ_ij = h (v_ij·r_ij) / (r_ij² + η²),
+/// η² = 0.01 h² (conventions' reading of the paper's "(r_ij + η)²"), for approaching pairs
+/// (v_ij·r_ij < 0) only; zero otherwise.
+#[derive(Debug, Clone, Copy)]
+pub struct ArtificialViscosity {
+    /// α (dimensionless); the paper uses 0.02.
+    pub alpha: Real,
+    /// Sound speed c_s (m/s).
+    pub sound_speed: Real,
+    /// Smoothing length h (m).
+    pub smoothing_length: Real,
+}
+
+impl ArtificialViscosity {
+    /// η² = 0.01 h², the regularisation of eq. (7).
+    pub fn eta_squared(&self) -> Real {
+        0.01 * self.smoothing_length * self.smoothing_length
+    }
+
+    /// Π_ij (m⁵/(kg·s²), the units of P/ρ²·... ) for relative velocity·position `v_dot_r` (m²/s),
+    /// squared distance `distance_squared` (m²) and mean density `mean_density` (kg/m³).
+    #[inline]
+    pub fn pi(&self, v_dot_r: Real, distance_squared: Real, mean_density: Real) -> Real {
+        if v_dot_r >= 0.0 {
+            return 0.0;
+        }
+        let mu = self.smoothing_length * v_dot_r / (distance_squared + self.eta_squared());
+        -self.alpha * self.sound_speed * mu / mean_density
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_approaching_pairs_are_damped() {
+        let visc = ArtificialViscosity {
+            alpha: 0.02,
+            sound_speed: 25.0,
+            smoothing_length: 0.0035,
+        };
+        assert_eq!(visc.pi(1e-3, 1e-5, 1000.0), 0.0);
+        let approaching = visc.pi(-1e-3, 1e-5, 1000.0);
+        // Π > 0 for approaching pairs: it adds to the pressure terms and repels.
+        let expected = 0.02 * 25.0 * 0.0035 * 1e-3 / (1e-5 + 0.01 * 0.0035 * 0.0035) / 1000.0;
+        assert!((approaching - expected).abs() < 1e-15);
+    }
+}
