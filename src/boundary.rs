@@ -78,9 +78,10 @@ impl BoundaryParticles {
 
     /// Moves the particles rigidly to `pose` (earth positions and normals).
     pub fn place(&mut self, pose: &Pose) {
+        let rotation = pose.rotation();
         for k in 0..self.len() {
-            let p = pose.to_earth([self.tank_x[k], self.tank_y[k]]);
-            let n = pose.rotate([self.tank_nx[k], self.tank_ny[k]]);
+            let p = rotation.to_earth([self.tank_x[k], self.tank_y[k]]);
+            let n = rotation.to_earth([self.tank_nx[k], self.tank_ny[k]]);
             self.x[k] = p[0];
             self.y[k] = p[1];
             self.nx[k] = n[0];

@@ -93,6 +93,10 @@ fn default_boundary_coefficient() -> Real {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotionSection {
+    /// Static heel θ0 (degrees) about which the tank rolls (0 = upright); the liquid starts
+    /// level in the heeled tank.
+    #[serde(default)]
+    pub heel_deg: Real,
     /// Roll amplitude θa (degrees).
     pub roll_amplitude_deg: Real,
     /// Roll frequency ω (rad/s).
@@ -120,7 +124,7 @@ pub struct RunSection {
 }
 
 fn default_settling_time() -> Real {
-    0.5
+    1.5
 }
 
 impl Default for RunSection {
@@ -278,6 +282,13 @@ impl Case {
                 "motion.roll_amplitude_deg",
                 m.roll_amplitude_deg,
                 "must be a finite angle below 45 degrees",
+            ));
+        }
+        if !(m.heel_deg.is_finite() && m.heel_deg.abs() + m.roll_amplitude_deg.abs() < 45.0) {
+            return Err(invalid(
+                "motion.heel_deg",
+                m.heel_deg,
+                "must be finite, with |heel| + |roll amplitude| below 45 degrees",
             ));
         }
         positive("motion.omega", m.omega)?;

@@ -65,17 +65,15 @@ impl CubicSpline {
     }
 
     /// (dW/dr)/r (1/m⁴), so that ∇_i W_ij = r_ij · this; finite at r = 0.
+    /// Written without branches (both pieces computed, one selected): in the pair loop the
+    /// q < 1 test is unpredictable and a mispredicted branch costs more than the arithmetic.
+    #[inline]
     pub fn derivative_over_distance(&self, distance: Real) -> Real {
         let q = distance / self.smoothing_length;
-        let h = self.smoothing_length;
-        if q < 1.0 {
-            self.gradient_factor / h * (-3.0 + 2.25 * q)
-        } else if q < 2.0 {
-            let s = 2.0 - q;
-            -self.gradient_factor * 0.75 * s * s / distance
-        } else {
-            0.0
-        }
+        let outer_distance = (2.0 - q).max(0.0);
+        let inner = -3.0 + 2.25 * q;
+        let outer = -0.75 * outer_distance * outer_distance / q;
+        self.gradient_factor / self.smoothing_length * if q < 1.0 { inner } else { outer }
     }
 }
 

@@ -34,6 +34,12 @@ impl Pose {
         [c * earth[0] + s * earth[1], -s * earth[0] + c * earth[1]]
     }
 
+    /// A fixed-angle rotation for transforming many points without recomputing sin and cos.
+    pub fn rotation(&self) -> Rotation {
+        let (sin, cos) = self.angle.sin_cos();
+        Rotation { sin, cos }
+    }
+
     /// Earth components of a direction given in tank components.
     #[inline]
     pub fn rotate(&self, direction: [Real; 2]) -> [Real; 2] {
@@ -41,10 +47,33 @@ impl Pose {
     }
 }
 
-/// Forced harmonic roll θ(t) = θa s(t) sin(ωt) (conventions), with an optional smooth start
-/// s(t) = ½(1 − cos(π t / T_ramp)) for t < T_ramp and 1 afterwards.
+/// Rotation by a fixed angle, sin and cos precomputed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rotation {
+    sin: Real,
+    cos: Real,
+}
+
+impl Rotation {
+    /// Tank → earth.
+    #[inline]
+    pub fn to_earth(&self, p: [Real; 2]) -> [Real; 2] {
+        [self.cos * p[0] - self.sin * p[1], self.sin * p[0] + self.cos * p[1]]
+    }
+
+    /// Earth → tank.
+    #[inline]
+    pub fn to_tank(&self, p: [Real; 2]) -> [Real; 2] {
+        [self.cos * p[0] + self.sin * p[1], -self.sin * p[0] + self.cos * p[1]]
+    }
+}
+
+/// Forced harmonic roll θ(t) = θ0 + θa s(t) sin(ωt) (conventions, with a static heel θ0), with
+/// an optional smooth start s(t) = ½(1 − cos(π t / T_ramp)) for t < T_ramp and 1 afterwards.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HarmonicRoll {
+    /// Static heel θ0 (rad) about which the tank rolls; the tank holds it while settling.
+    pub heel: Real,
     /// Roll amplitude θa (rad).
     pub amplitude: Real,
     /// Angular frequency ω (rad/s); 0 keeps the tank still.
@@ -69,15 +98,18 @@ impl HarmonicRoll {
         }
     }
 
-    /// Pose at time `t` (s); the tank is upright and still for t ≤ 0.
+    /// Pose at time `t` (s); the tank is still at the heel angle for t ≤ 0.
     pub fn pose(&self, t: Real) -> Pose {
         if t <= 0.0 || self.omega == 0.0 {
-            return Pose::UPRIGHT;
+            return Pose {
+                angle: self.heel,
+                angular_velocity: 0.0,
+            };
         }
         let (s, ds) = self.ramp(t);
         let (sin, cos) = (self.omega * t).sin_cos();
         Pose {
-            angle: self.amplitude * s * sin,
+            angle: self.heel + self.amplitude * s * sin,
             angular_velocity: self.amplitude * (ds * sin + s * self.omega * cos),
         }
     }
@@ -95,6 +127,7 @@ mod tests {
     #[test]
     fn angular_velocity_is_the_derivative_of_the_angle() {
         let roll = HarmonicRoll {
+            heel: 0.05,
             amplitude: 0.1,
             omega: 2.65,
             ramp_duration: 2.0,

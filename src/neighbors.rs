@@ -153,3 +153,55 @@ mod tests {
         assert_eq!(order, (0..n).collect::<Vec<_>>());
     }
 }
+
+/// Compressed lists of neighbour indices, one slice per particle (Verlet list): the candidates
+/// within `radius` when it was built, in the cell list's fixed order.
+#[derive(Debug, Clone, Default)]
+pub struct NeighborList {
+    offsets: Vec<usize>,
+    indices: Vec<u32>,
+}
+
+impl NeighborList {
+    /// Rebuilds the list of, for every query point (qx[i], qy[i]), the points of `cells` (built
+    /// on `px`, `py`) closer than `radius`, skipping the point itself when `exclude_self`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build(
+        &mut self,
+        qx: &[Real],
+        qy: &[Real],
+        cells: &CellList,
+        px: &[Real],
+        py: &[Real],
+        radius: Real,
+        exclude_self: bool,
+    ) {
+        debug_assert!(radius <= cells.cell_size() * (1.0 + 1e-12));
+        let radius_squared = radius * radius;
+        self.offsets.clear();
+        self.indices.clear();
+        self.offsets.push(0);
+        for i in 0..qx.len() {
+            let (x, y) = (qx[i], qy[i]);
+            cells.for_each_candidate(x, y, |j| {
+                let dx = x - px[j];
+                let dy = y - py[j];
+                if dx * dx + dy * dy < radius_squared && !(exclude_self && i == j) {
+                    self.indices.push(j as u32);
+                }
+            });
+            self.offsets.push(self.indices.len());
+        }
+    }
+
+    /// Neighbours of query point i.
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.indices[self.offsets[i]..self.offsets[i + 1]]
+    }
+
+    /// Total number of entries (pairs).
+    pub fn pairs(&self) -> usize {
+        self.indices.len()
+    }
+}

@@ -63,8 +63,12 @@ impl FluidParticles {
             scratch.extend(order.iter().map(|&k| array[k]));
             std::mem::swap(array, scratch);
         }
-        let ids: Vec<u32> = order.iter().map(|&k| self.id[k]).collect();
-        self.id.copy_from_slice(&ids);
+        // Ids are exact in a Real (below 2^53), so the same scratch buffer serves.
+        scratch.clear();
+        scratch.extend(order.iter().map(|&k| self.id[k] as Real));
+        for (id, value) in self.id.iter_mut().zip(scratch.iter()) {
+            *id = *value as u32;
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use crate::geometry::TankShape;
 use crate::kernel::CubicSpline;
 use crate::loads::{BoundaryReaction, Loads};
 use crate::motion::{HarmonicRoll, Pose};
-use crate::neighbors::CellList;
+use crate::neighbors::{CellList, NeighborList};
 use crate::particles::FluidParticles;
 use crate::viscosity::ArtificialViscosity;
 use crate::{Real, GRAVITY};
@@ -84,7 +84,6 @@ struct Physics {
     eos: Tait,
     viscosity: ArtificialViscosity,
     wall: RepulsiveForce,
-    support_squared: Real,
 }
 
 /// The three criteria of section 3.5, in seconds.
@@ -129,6 +128,28 @@ const SETTLING_DAMPING: Real = 1.0;
 /// Fraction of the settling time with full damping before its linear decay.
 const SETTLING_HOLD: Real = 0.5;
 
+/// Verlet skin of the neighbour lists, in smoothing lengths: lists hold pairs out to the
+/// interaction range plus the skin and are rebuilt once particles may have crossed it.
+const SKIN: Real = 0.2;
+
+/// Positions at which the neighbour lists were built.
+#[derive(Debug, Clone, Default)]
+struct ListReference {
+    fluid_x: Vec<Real>,
+    fluid_y: Vec<Real>,
+    boundary_x: Vec<Real>,
+    boundary_y: Vec<Real>,
+}
+
+/// Largest distance moved by any point since `x0`, `y0`.
+fn max_displacement(x: &[Real], y: &[Real], x0: &[Real], y0: &[Real]) -> Real {
+    let mut largest: Real = 0.0;
+    for k in 0..x.len() {
+        largest = largest.max((x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2));
+    }
+    largest.sqrt()
+}
+
 /// A time step below this fraction of the viscous criterion is reported as a collapse.
 const MIN_STEP_FRACTION: Real = 1e-3;
 
@@ -152,7 +173,14 @@ pub struct Simulation {
     steps: u64,
     fluid_cells: CellList,
     boundary_cells: CellList,
+    neighbor_lists: Option<ListReference>,
+    fluid_neighbors: NeighborList,
+    wall_neighbors: NeighborList,
+    skin: Real,
+    list_rebuilds: u64,
     rates: Vec<Rates>,
+    /// P/ρ² of each particle, the pressure term of eq. (5), computed once per evaluation.
+    pressure_term: Vec<Real>,
     start_x: Vec<Real>,
     start_y: Vec<Real>,
     start_vx: Vec<Real>,
@@ -190,9 +218,9 @@ impl Simulation {
                 eos,
                 viscosity,
                 wall,
-                support_squared: kernel.support_radius().powi(2),
             },
             motion: HarmonicRoll {
+                heel: case.motion.heel_deg.to_radians(),
                 amplitude: case.roll_amplitude(),
                 omega: case.motion.omega,
                 ramp_duration: case.motion.ramp_periods * case.period(),
@@ -208,12 +236,18 @@ impl Simulation {
             boundary,
             time: -case.run.settling_time,
             steps: 0,
-            fluid_cells: CellList::new(kernel.support_radius()),
+            fluid_cells: CellList::new(kernel.support_radius() + SKIN * h),
             // A wall particle interacts out to r⊥ < 2h and r∥ < Δp.
             boundary_cells: CellList::new(
-                (kernel.support_radius().powi(2) + max_spacing.powi(2)).sqrt(),
+                (kernel.support_radius().powi(2) + max_spacing.powi(2)).sqrt() + SKIN * h,
             ),
+            neighbor_lists: None,
+            fluid_neighbors: NeighborList::default(),
+            wall_neighbors: NeighborList::default(),
+            skin: SKIN * h,
+            list_rebuilds: 0,
             rates: vec![Rates::default(); n],
+            pressure_term: vec![0.0; n],
             start_x: vec![0.0; n],
             start_y: vec![0.0; n],
             start_vx: vec![0.0; n],
@@ -221,16 +255,23 @@ impl Simulation {
             start_density: vec![0.0; n],
             scratch: Vec::with_capacity(n),
         };
-        sim.boundary.place(&Pose::UPRIGHT);
+        let start = sim.motion.pose(sim.time);
+        sim.boundary.place(&start);
         sim
     }
 
     /// Distance (m) from a wall at which the repulsion of eq. (9) carries the hydrostatic load of
     /// the bottom row, f/h·F_b(u) = g·depth/dp: the lattice starts there so that settling is short.
     pub fn wall_standoff(case: &Case) -> Real {
+        Self::standoff_under(case, case.liquid.depth)
+    }
+
+    /// Distance (m) from a wall at which the repulsion balances the hydrostatic pressure at
+    /// `depth` below the surface on a particle of spacing dp: f/h·F_b(u) = g·depth/dp, u = r⊥/h.
+    fn standoff_under(case: &Case, depth: Real) -> Real {
         let h = case.smoothing_length();
         let f = case.sph.boundary_force_coefficient * case.sph.sound_speed.powi(2);
-        let needed = GRAVITY * case.liquid.depth / case.sph.particle_spacing * h / f;
+        let needed = GRAVITY * depth / case.sph.particle_spacing * h / f;
         // Invert the decreasing profile on [2/3, 2] by bisection; the plateau caps it at u = 2/3.
         let (mut low, mut high) = (2.0 / 3.0, 2.0);
         for _ in 0..60 {
@@ -244,10 +285,13 @@ impl Simulation {
         0.5 * (low + high) * h
     }
 
-    /// A lattice of whole columns and rows of the nominal spacing dp, its outer particles at the
-    /// wall standoff, stretched so that it keeps the liquid's area B·depth (each particle carries
-    /// ρ0·B·depth/N); densities are hydrostatic below the lattice's own free surface.
+    /// A lattice of whole columns and rows of about the nominal spacing dp, its outer particles at
+    /// the wall standoff, stretched so that it keeps the liquid's area B·depth (each particle
+    /// carries ρ0·B·depth/N); densities are hydrostatic below the lattice's own free surface.
     fn initial_lattice(case: &Case, eos: &Tait) -> FluidParticles {
+        if case.motion.heel_deg != 0.0 {
+            return Self::level_lattice_in_heeled_tank(case, eos);
+        }
         let dp = case.sph.particle_spacing;
         let (breadth, depth) = (case.tank.breadth, case.liquid.depth);
         let columns = (breadth / dp).round().max(2.0) as usize;
@@ -256,6 +300,7 @@ impl Simulation {
         let dx = (breadth - 2.0 * standoff) / (columns - 1) as Real;
         let dy = breadth * depth / ((columns * rows) as Real * dx);
         let rho0 = case.liquid.density;
+        let mass = rho0 * breadth * depth / (columns * rows) as Real;
         let surface = standoff + (rows as Real - 0.5) * dy;
         let mut fluid = FluidParticles::default();
         for row in 0..rows {
@@ -265,8 +310,68 @@ impl Simulation {
             for column in 0..columns {
                 let x = -0.5 * breadth + standoff + column as Real * dx;
                 let y = case.tank.bottom_above_axis + height;
-                fluid.push([x, y], density, pressure, rho0 * breadth * depth / (columns * rows) as Real);
+                fluid.push([x, y], density, pressure, mass);
             }
+        }
+        fluid
+    }
+
+    /// For a heeled tank: an earth-frame square lattice of spacing dp, kept at the wall standoff
+    /// inside the tank, below the level whose particle count best matches the liquid area
+    /// B·depth. Each particle has volume dp², so the liquid's area is N·dp² (within a row of B·depth).
+    fn level_lattice_in_heeled_tank(case: &Case, eos: &Tait) -> FluidParticles {
+        let dp = case.sph.particle_spacing;
+        let standoff = Self::wall_standoff(case);
+        let pose = Pose {
+            angle: case.motion.heel_deg.to_radians(),
+            angular_velocity: 0.0,
+        };
+        let rotation = pose.rotation();
+        let tank = case.tank_shape();
+        let inside = |p: [Real; 2]| {
+            let [x, y] = rotation.to_tank(p);
+            x.abs() <= 0.5 * tank.breadth - standoff
+                && y >= tank.bottom_above_axis + standoff
+                && y <= tank.bottom_above_axis + tank.height - standoff
+        };
+        let corners = tank.corners_in(&pose);
+        let (x_min, x_max) = corners
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), c| (a.min(c[0]), b.max(c[0])));
+        let y_min = corners.iter().map(|c| c[1]).fold(Real::INFINITY, Real::min);
+        // Lattice rows from the lowest corner up; take rows until the count reaches the area.
+        let target = (case.tank.breadth * case.liquid.depth / (dp * dp)).round() as usize;
+        let mut points: Vec<[Real; 2]> = Vec::new();
+        let mut row = 0;
+        while points.len() < target {
+            let y = y_min + (row as Real + 0.5) * dp;
+            let mut x = x_min + 0.5 * dp;
+            let mut row_points = Vec::new();
+            while x <= x_max {
+                if inside([x, y]) {
+                    row_points.push([x, y]);
+                }
+                x += dp;
+            }
+            // Stop before a row that overshoots the area by more than it undershoots.
+            if points.len() + row_points.len() > target
+                && points.len() + row_points.len() - target > target - points.len()
+                && !points.is_empty()
+            {
+                break;
+            }
+            points.extend(row_points);
+            row += 1;
+            if row > 1_000_000 {
+                break;
+            }
+        }
+        let surface = points.iter().map(|p| p[1]).fold(Real::NEG_INFINITY, Real::max) + 0.5 * dp;
+        let rho0 = case.liquid.density;
+        let mut fluid = FluidParticles::default();
+        for p in points {
+            let pressure = rho0 * GRAVITY * (surface - p[1]);
+            fluid.push(p, eos.density(pressure), pressure, rho0 * dp * dp);
         }
         fluid
     }
@@ -323,13 +428,8 @@ impl Simulation {
         pose_of: &dyn Fn(&Simulation, Real) -> Pose,
     ) -> Result<StepReport, SimulationError> {
         let t = self.time;
-        // Keep particles in cell order for locality; the list then indexes them directly.
-        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
-        self.fluid
-            .permute(self.fluid_cells.sorted_order(), &mut self.scratch);
-        self.fluid_cells.mark_permuted();
         let pose = pose_of(self, t);
-        let (loads, nearest_wall) = self.evaluate(&pose);
+        let (loads, nearest_wall) = self.evaluate(&pose, true);
         let limits = TimeStepLimits {
             gravity: self.gravity_step,
             viscous: self.viscous_step,
@@ -359,9 +459,8 @@ impl Simulation {
             self.fluid.vy[k] = self.start_vy[k] + half * r.ay;
             self.fluid.density[k] = self.start_density[k] + half * r.density_rate;
         }
-        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
         let pose_half = pose_of(self, t + half);
-        self.evaluate(&pose_half);
+        self.evaluate(&pose_half, false);
         // Corrector at the half step with its own rates, then x^{n+1} = 2 x^{n+1/2} − x^n.
         for k in 0..n {
             let r = &self.rates[k];
@@ -399,32 +498,141 @@ impl Simulation {
     /// Loads on the tank in the current state, without stepping (e.g. the last sample of a run).
     pub fn current_loads(&mut self) -> (Pose, Loads) {
         let pose = self.motion.pose(self.time);
-        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
-        let (loads, _) = self.evaluate(&pose);
+        let (loads, _) = self.evaluate(&pose, false);
         (pose, loads)
     }
 
-    /// Places the walls for `pose`, updates pressures, and computes every particle's rates.
-    /// Returns the loads and the smallest wall distance. `fluid_cells` must be current.
-    fn evaluate(&mut self, pose: &Pose) -> (Loads, Real) {
-        self.boundary.place(pose);
+    /// Force of the liquid on each boundary particle (N/m, earth frame) in the current state,
+    /// the reactions of eqs. (9)-(11) that eq. (12) sums: wall loads resolved along the walls.
+    pub fn wall_forces(&mut self) -> Vec<[Real; 2]> {
+        let pose = self.motion.pose(self.time);
+        self.evaluate(&pose, false);
+        let mut forces = vec![[0.0; 2]; self.boundary.len()];
+        let (f, b) = (&self.fluid, &self.boundary);
+        for i in 0..f.len() {
+            for &a in self.wall_neighbors.of(i) {
+                let a = a as usize;
+                let (rx, ry) = (f.x[i] - b.x[a], f.y[i] - b.y[a]);
+                let normal = rx * b.nx[a] + ry * b.ny[a];
+                if normal.abs() >= self.physics.wall.range() {
+                    continue;
+                }
+                let tangential = rx * b.ny[a] - ry * b.nx[a];
+                let acceleration = self
+                    .physics
+                    .wall
+                    .acceleration(normal, tangential, b.spacing[a]);
+                // The reaction: the liquid pushes the wall along −n.
+                forces[a][0] -= f.mass[i] * acceleration * b.nx[a];
+                forces[a][1] -= f.mass[i] * acceleration * b.ny[a];
+            }
+        }
+        forces
+    }
+
+    /// Neighbour-list rebuilds so far.
+    pub fn list_rebuilds(&self) -> u64 {
+        self.list_rebuilds
+    }
+
+    /// Rebuilds the neighbour lists if a pair may have come within range since they were built
+    /// (fluid pairs: twice the largest fluid displacement; wall pairs: fluid plus wall
+    /// displacement, compared with the skin). With `allow_permute`, a rebuild also puts the
+    /// particles in cell order for locality.
+    fn update_lists(&mut self, allow_permute: bool) {
+        if let Some(reference) = &self.neighbor_lists {
+            let fluid_moved = max_displacement(
+                &self.fluid.x,
+                &self.fluid.y,
+                &reference.fluid_x,
+                &reference.fluid_y,
+            );
+            let wall_moved = max_displacement(
+                &self.boundary.x,
+                &self.boundary.y,
+                &reference.boundary_x,
+                &reference.boundary_y,
+            );
+            if 2.0 * fluid_moved < self.skin && fluid_moved + wall_moved < self.skin {
+                return;
+            }
+        }
+        self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
+        if allow_permute {
+            self.fluid
+                .permute(self.fluid_cells.sorted_order(), &mut self.scratch);
+            self.fluid_cells.mark_permuted();
+        }
+        let (x, y) = (&self.fluid.x, &self.fluid.y);
+        self.fluid_neighbors.build(
+            x,
+            y,
+            &self.fluid_cells,
+            x,
+            y,
+            self.fluid_cells.cell_size(),
+            true,
+        );
         self.boundary_cells
             .build(&self.boundary.x, &self.boundary.y);
+        self.wall_neighbors.build(
+            x,
+            y,
+            &self.boundary_cells,
+            &self.boundary.x,
+            &self.boundary.y,
+            self.boundary_cells.cell_size(),
+            false,
+        );
+        let reference = self.neighbor_lists.get_or_insert_with(Default::default);
+        for (target, source) in [
+            (&mut reference.fluid_x, x),
+            (&mut reference.fluid_y, y),
+            (&mut reference.boundary_x, &self.boundary.x),
+            (&mut reference.boundary_y, &self.boundary.y),
+        ] {
+            target.clear();
+            target.extend_from_slice(source);
+        }
+        self.list_rebuilds += 1;
+    }
+
+    /// Places the walls for `pose`, updates the neighbour lists and pressures, and computes every
+    /// particle's rates. Returns the loads and the smallest wall distance.
+    fn evaluate(&mut self, pose: &Pose, allow_permute: bool) -> (Loads, Real) {
+        self.boundary.place(pose);
+        self.update_lists(allow_permute);
         let eos = self.physics.eos;
-        for (p, rho) in self.fluid.pressure.iter_mut().zip(&self.fluid.density) {
+        for ((p, term), rho) in self
+            .fluid
+            .pressure
+            .iter_mut()
+            .zip(self.pressure_term.iter_mut())
+            .zip(&self.fluid.density)
+        {
             *p = eos.pressure(*rho);
+            *term = *p / (rho * rho);
         }
         let fluid = &self.fluid;
         let boundary = &self.boundary;
-        let fluid_cells = &self.fluid_cells;
-        let boundary_cells = &self.boundary_cells;
+        let fluid_neighbors = &self.fluid_neighbors;
+        let wall_neighbors = &self.wall_neighbors;
         let physics = &self.physics;
+        let pressure_term = &self.pressure_term;
         self.rates
             .par_iter_mut()
             .with_min_len(256)
             .enumerate()
             .for_each(|(i, out)| {
-                *out = particle_rates(i, physics, fluid, fluid_cells, boundary, boundary_cells)
+                *out = particle_rates(
+                    i,
+                    physics,
+                    fluid,
+                    pressure_term,
+                    fluid_neighbors.of(i),
+                    boundary,
+                    wall_neighbors.of(i),
+                )
             });
         let loads = Loads::total(self.rates.iter().map(|r| r.reaction));
         let nearest = self
@@ -439,6 +647,7 @@ impl Simulation {
         let [x_min, y_min] = [-0.5 * self.tank.breadth, self.tank.bottom_above_axis];
         let [x_max, y_max] = [x_min + self.tank.breadth, y_min + self.tank.height];
         let f = &self.fluid;
+        let rotation = pose.rotation();
         for k in 0..f.len() {
             let fields = [
                 ("density", f.density[k]),
@@ -455,7 +664,7 @@ impl Simulation {
                     value,
                 });
             }
-            let [x, y] = pose.to_tank([f.x[k], f.y[k]]);
+            let [x, y] = rotation.to_tank([f.x[k], f.y[k]]);
             if x < x_min || x > x_max || y < y_min || y > y_max {
                 return Err(SimulationError::ParticleLeftTank {
                     time: self.time,
@@ -481,22 +690,23 @@ fn particle_rates(
     i: usize,
     physics: &Physics,
     fluid: &FluidParticles,
-    fluid_cells: &CellList,
+    pressure_term: &[Real],
+    fluid_neighbors: &[u32],
     boundary: &BoundaryParticles,
-    boundary_cells: &CellList,
+    wall_neighbors: &[u32],
 ) -> Rates {
     let (xi, yi) = (fluid.x[i], fluid.y[i]);
     let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
     let rho_i = fluid.density[i];
-    let pressure_term_i = fluid.pressure[i] / (rho_i * rho_i);
+    let pressure_term_i = pressure_term[i];
     let (mut ax, mut ay, mut density_rate) = (0.0, -GRAVITY, 0.0);
-    fluid_cells.for_each_candidate(xi, yi, |j| {
+    for &j in fluid_neighbors {
+        let j = j as usize;
         let dx = xi - fluid.x[j];
         let dy = yi - fluid.y[j];
+        // No range test: the list holds pairs out to 2h plus the skin, and the kernel derivative
+        // is zero beyond 2h, so those pairs add exact zeros without a mispredicted branch.
         let r2 = dx * dx + dy * dy;
-        if r2 >= physics.support_squared || j == i {
-            return;
-        }
         let grad = physics.kernel.derivative_over_distance(r2.sqrt());
         let v_dot_r = (vxi - fluid.vx[j]) * dx + (vyi - fluid.vy[j]) * dy;
         let m_j = fluid.mass[j];
@@ -506,28 +716,29 @@ fn particle_rates(
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (rho_i + rho_j));
         let coefficient =
-            m_j * (pressure_term_i + fluid.pressure[j] / (rho_j * rho_j) + pi_ij) * grad;
+            m_j * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
         ax -= coefficient * dx;
         ay -= coefficient * dy;
-    });
+    }
     let m_i = fluid.mass[i];
     let mut reaction = BoundaryReaction::default();
     let mut nearest_wall = Real::INFINITY;
     let range = physics.wall.range();
-    boundary_cells.for_each_candidate(xi, yi, |a| {
+    for &a in wall_neighbors {
+        let a = a as usize;
         let rx = xi - boundary.x[a];
         let ry = yi - boundary.y[a];
         let (nx, ny) = (boundary.nx[a], boundary.ny[a]);
         let normal = rx * nx + ry * ny;
         if normal >= range || normal <= -range {
-            return;
+            continue;
         }
         let tangential = rx * ny - ry * nx;
         let acceleration = physics
             .wall
             .acceleration(normal, tangential, boundary.spacing[a]);
         if acceleration == 0.0 {
-            return;
+            continue;
         }
         ax += acceleration * nx;
         ay += acceleration * ny;
@@ -536,7 +747,7 @@ fn particle_rates(
         reaction.force_y += fy;
         reaction.moment += boundary.x[a] * fy - boundary.y[a] * fx;
         nearest_wall = nearest_wall.min(normal.max(0.0));
-    });
+    }
     Rates {
         ax,
         ay,

@@ -23,13 +23,12 @@ impl ArtificialViscosity {
 
     /// Π_ij (m⁵/(kg·s²), the units of P/ρ²·... ) for relative velocity·position `v_dot_r` (m²/s),
     /// squared distance `distance_squared` (m²) and mean density `mean_density` (kg/m³).
+    /// Branch-free: receding pairs give μ = 0 through min(v·r, 0).
     #[inline]
     pub fn pi(&self, v_dot_r: Real, distance_squared: Real, mean_density: Real) -> Real {
-        if v_dot_r >= 0.0 {
-            return 0.0;
-        }
-        let mu = self.smoothing_length * v_dot_r / (distance_squared + self.eta_squared());
-        -self.alpha * self.sound_speed * mu / mean_density
+        // −α c_s μ / ρ̄ with μ = h (v·r) / (r² + η²), as one division.
+        -self.alpha * self.sound_speed * self.smoothing_length * v_dot_r.min(0.0)
+            / ((distance_squared + self.eta_squared()) * mean_density)
     }
 }
 

@@ -1,0 +1,201 @@
+//! The solver against independent references: hydrostatics, the exact static moment of a heeled
+//! tank, the linear first sloshing frequency, and determinism.
+
+mod common;
+
+use common::coarse_case;
+use slosh::geometry::{sloshing_frequency, TankShape};
+use slosh::motion::Pose;
+use slosh::run::{max_speed, settle, Silent};
+use slosh::solver::Simulation;
+use slosh::{Real, GRAVITY};
+
+#[test]
+fn still_tank_stays_at_rest_with_hydrostatic_pressure() {
+    let mut case = coarse_case();
+    case.motion.roll_amplitude_deg = 0.0;
+    // A longer settling than the default 1.5 s: the bound below leaves little room for the
+    // free-surface waves that the start from a lattice leaves behind.
+    case.run.settling_time = 2.0;
+    let mut sim = Simulation::new(&case);
+    settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
+    let limit = 0.02 * (GRAVITY * case.liquid.depth).sqrt();
+    let mut fastest: Real = 0.0;
+    while sim.time() < 1.0 {
+        // Any particle leaving the tank or a non-finite value is an error here.
+        sim.step(1.0).expect("the still tank stays valid");
+        fastest = fastest.max(max_speed(&sim));
+    }
+    assert!(
+        fastest < limit,
+        "largest speed {fastest:.4} m/s over 1 s at rest exceeds 2% of √(g h) = {limit:.4}"
+    );
+    // The bottom pressure as the wall feels it: the normal force of the liquid on the bottom
+    // boundary particles in the middle half of the tank, per unit length (the corners, where
+    // the side walls share the load, are left out). Hydrostatics says ρ0 g h.
+    let forces = sim.wall_forces();
+    let b = &sim.boundary;
+    let middle: Vec<usize> = (0..b.len())
+        .filter(|&a| b.tank_ny[a] == 1.0 && b.tank_x[a].abs() < 0.25 * case.tank.breadth)
+        .collect();
+    let load: Real = middle.iter().map(|&a| -forces[a][1]).sum();
+    let bottom_pressure = load / (middle.len() as Real * b.spacing[middle[0]]);
+    let expected = case.liquid.density * GRAVITY * case.liquid.depth;
+    // 5%: the bound; the tangential weights of eq. (11) spread each particle's load
+    // over one spacing, so the sum over the middle half is exact up to its two ends.
+    assert!(
+        (bottom_pressure / expected - 1.0).abs() < 0.05,
+        "bottom pressure {bottom_pressure:.1} Pa vs ρ0 g h = {expected:.1} Pa"
+    );
+}
+
+#[test]
+fn heeled_tank_moment_is_the_static_moment_of_the_liquid_weight() {
+    let mut case = coarse_case();
+    case.motion.heel_deg = 3.0;
+    case.motion.roll_amplitude_deg = 0.0;
+    case.validate().unwrap();
+    let mut sim = Simulation::new(&case);
+    let liquid_area: Real = sim.fluid.mass.iter().sum::<Real>() / case.liquid.density;
+    settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
+    let (mut sum, mut count) = (0.0, 0);
+    while sim.time() < 0.6 {
+        let report = sim.step(1.0).expect("valid");
+        if report.time > 0.3 {
+            sum += report.loads.moment;
+            count += 1;
+        }
+    }
+    let moment = sum / count as Real;
+    // The repulsive walls hold the liquid's edge δ = standoff − dp/2 off every wall, so the
+    // liquid fills the tank shrunk by δ on each side: that is the geometry the model solves.
+    let gap = Simulation::wall_standoff(&case) - 0.5 * case.sph.particle_spacing;
+    let effective = TankShape {
+        breadth: case.tank.breadth - 2.0 * gap,
+        height: case.tank.height - 2.0 * gap,
+        bottom_above_axis: case.tank.bottom_above_axis + gap,
+    };
+    let angle = 3.0_f64.to_radians();
+    let expected = effective.static_moment(angle, liquid_area, case.liquid.density);
+    let nominal = case
+        .tank_shape()
+        .static_moment(angle, liquid_area, case.liquid.density);
+    // 3%: the bound, against the exact polygon moment of the model's effective tank.
+    assert!(
+        (moment / expected - 1.0).abs() < 0.03,
+        "moment {moment:.4} N·m/m vs exact {expected:.4} (nominal tank: {nominal:.4})"
+    );
+}
+
+#[test]
+fn free_sloshing_oscillates_at_the_first_linear_frequency() {
+    // A deeper tank than the paper's (h/B = 1/3): the free wave is linear and lightly damped
+    // at this resolution (20 particle rows), unlike the paper's 3 cm layer at 6 rows.
+    let mut case = coarse_case();
+    case.tank.breadth = 0.3;
+    case.tank.height = 0.3;
+    case.liquid.depth = 0.1;
+    case.run.settling_time = 1.0;
+    case.validate().unwrap();
+    // The linear ω_1 of the tank the model solves: its walls hold the liquid δ off each side.
+    let gap = Simulation::wall_standoff(&case) - 0.5 * case.sph.particle_spacing;
+    let omega_1 = sloshing_frequency(1, case.tank.breadth - 2.0 * gap, case.liquid.depth);
+    let nominal = sloshing_frequency(1, case.tank.breadth, case.liquid.depth);
+    let period = 2.0 * std::f64::consts::PI / omega_1;
+    let mut sim = Simulation::new(&case);
+    settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
+    // One period of 1° roll at ω_1, then the tank stops upright (θ = 0 at t = T) and holds.
+    // The small angle keeps the wave linear: its height θ·B/2 ≈ 2.6 mm is 3% of the depth.
+    let amplitude = 1.0_f64.to_radians();
+    let pose_of = move |_: &Simulation, t: Real| {
+        if t <= 0.0 || t >= period {
+            Pose::UPRIGHT
+        } else {
+            Pose {
+                angle: amplitude * (omega_1 * t).sin(),
+                angular_velocity: amplitude * omega_1 * (omega_1 * t).cos(),
+            }
+        }
+    };
+    // The free oscillation from the stop at T over two linear periods, every 20th step.
+    let (mut times, mut moments) = (Vec::new(), Vec::new());
+    let mut count = 0;
+    while sim.time() < 3.0 * period {
+        let report = sim.step_with_pose(1.0, &pose_of).expect("valid");
+        count += 1;
+        if report.time > period && count % 20 == 0 {
+            times.push(report.time - period);
+            moments.push(report.loads.moment);
+        }
+    }
+    let measured = damped_oscillation_frequency(&times, &moments, 0.5 * omega_1, 1.5 * omega_1);
+    // 5%: the bound, against the effective tank (δ is the model's own wall gap; the
+    // message also shows the nominal tank's ω_1, about 4% lower at dp = 5 mm).
+    eprintln!("free sloshing at {measured:.4} rad/s, ω_1 {omega_1:.4}, nominal {nominal:.4}");
+    assert!(
+        (measured / omega_1 - 1.0).abs() < 0.05,
+        "free sloshing at {measured:.4} rad/s vs linear ω_1 = {omega_1:.4} (nominal tank {nominal:.4})"
+    );
+}
+
+/// Frequency of the least-squares fit M ≈ e^{−σt}(A sin ωt + B cos ωt) + C, scanning ω in
+/// [low, high] (0.1% steps) and σ in [0, 2ω] (solving A, B, C linearly for each pair).
+fn damped_oscillation_frequency(times: &[Real], values: &[Real], low: Real, high: Real) -> Real {
+    let mut best = (Real::INFINITY, low);
+    let steps = ((high / low - 1.0) / 1e-3) as usize;
+    for k in 0..=steps {
+        let omega = low * (1.0 + 1e-3 * k as Real);
+        for s in 0..=40 {
+            let sigma = 2.0 * omega * s as Real / 40.0;
+            // Normal equations of the 3-parameter linear fit.
+            let mut ata = [[0.0; 3]; 3];
+            let mut atb = [0.0; 3];
+            for (t, v) in times.iter().zip(values) {
+                let decay = (-sigma * t).exp();
+                let row = [decay * (omega * t).sin(), decay * (omega * t).cos(), 1.0];
+                for i in 0..3 {
+                    atb[i] += row[i] * v;
+                    for j in 0..3 {
+                        ata[i][j] += row[i] * row[j];
+                    }
+                }
+            }
+            let Some(x) = solve3(ata, atb) else { continue };
+            let residual: Real = times
+                .iter()
+                .zip(values)
+                .map(|(t, v)| {
+                    let decay = (-sigma * t).exp();
+                    let fit = decay * (x[0] * (omega * t).sin() + x[1] * (omega * t).cos()) + x[2];
+                    (v - fit).powi(2)
+                })
+                .sum();
+            if residual < best.0 {
+                best = (residual, omega);
+            }
+        }
+    }
+    best.1
+}
+
+/// Solves a 3×3 linear system by Cramer's rule (None if singular).
+fn solve3(a: [[Real; 3]; 3], b: [Real; 3]) -> Option<[Real; 3]> {
+    let det = |m: [[Real; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    if d.abs() < 1e-300 {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (c, slot) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][c] = b[r];
+        }
+        *slot = det(m) / d;
+    }
+    Some(x)
+}
