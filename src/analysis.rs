@@ -68,7 +68,7 @@ pub fn whole_period_window(
     let start = t_first + transient_periods * period;
     // A relative slack of 1e-9 so that a signal of exactly N periods counts N.
     let periods = ((t_last - start) / period * (1.0 + 1e-9)).floor();
-    if !(periods >= 1.0) {
+    if periods.is_nan() || periods < 1.0 {
         return Err(AnalysisError::WindowTooShort {
             start: t_first,
             end: t_last,
@@ -240,7 +240,9 @@ mod tests {
         let mut times = vec![t];
         let mut k: u64 = 1;
         while t < end {
-            k = k.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let jitter = (k >> 11) as Real / (1u64 << 53) as Real;
             t = (t + mean_step * (0.6 + 0.8 * jitter)).min(end);
             times.push(t);
@@ -271,7 +273,10 @@ mod tests {
         let omega = 4.0;
         let times = uneven_times(10.0, 1e-4);
         let lag = 100.0_f64.to_radians();
-        let angles: Vec<Real> = times.iter().map(|t| 0.1 * (omega * t + 0.3).sin()).collect();
+        let angles: Vec<Real> = times
+            .iter()
+            .map(|t| 0.1 * (omega * t + 0.3).sin())
+            .collect();
         let moments: Vec<Real> = times
             .iter()
             .map(|t| 2.0 * (omega * t + 0.3 - lag).sin())
@@ -300,7 +305,11 @@ mod tests {
             whole_period_window(0.0, 1.0, Real::NAN, 0.0),
             Err(AnalysisError::InvalidOmega(_))
         ));
-        let window = Window { start: 0.0, end: 1.0, periods: 1 };
+        let window = Window {
+            start: 0.0,
+            end: 1.0,
+            periods: 1,
+        };
         let err = first_harmonic(&[0.0, 0.5, 1.0], &[0.0, Real::NAN, 0.0], 2.0 * PI, window);
         assert!(matches!(err, Err(AnalysisError::InvalidSignal(_))));
     }

@@ -135,7 +135,9 @@ impl RepulsiveForce {
         if weight == 0.0 {
             return 0.0;
         }
-        self.strength_over_h * boundary_profile(normal_distance * self.inverse_smoothing_length) * weight
+        self.strength_over_h
+            * boundary_profile(normal_distance * self.inverse_smoothing_length)
+            * weight
     }
 }
 
@@ -155,8 +157,14 @@ mod tests {
         assert_eq!(b.len(), 2 * 215 + 2 * 48);
         for k in 0..b.len() {
             // Moving a little along the normal from a wall particle stays inside the tank.
-            let (x, y) = (b.tank_x[k] + 1e-3 * b.tank_nx[k], b.tank_y[k] + 1e-3 * b.tank_ny[k]);
-            assert!(x.abs() <= 0.32 + 1e-12 && (0.10 - 1e-12..=0.24 + 1e-12).contains(&y), "particle {k}");
+            let (x, y) = (
+                b.tank_x[k] + 1e-3 * b.tank_nx[k],
+                b.tank_y[k] + 1e-3 * b.tank_ny[k],
+            );
+            assert!(
+                x.abs() <= 0.32 + 1e-12 && (0.10 - 1e-12..=0.24 + 1e-12).contains(&y),
+                "particle {k}"
+            );
             assert!(b.spacing[k] <= 0.003);
         }
     }

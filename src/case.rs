@@ -245,7 +245,10 @@ impl Case {
         }
         positive("sph.sound_speed", s.sound_speed)?;
         non_negative("sph.viscosity_alpha", s.viscosity_alpha)?;
-        positive("sph.boundary_force_coefficient", s.boundary_force_coefficient)?;
+        positive(
+            "sph.boundary_force_coefficient",
+            s.boundary_force_coefficient,
+        )?;
         positive("sph.boundary_spacing", s.boundary_spacing)?;
         if !(s.courant_factor.is_finite() && s.courant_factor > 0.0 && s.courant_factor <= 1.0) {
             return Err(invalid(

@@ -56,10 +56,7 @@ impl TankShape {
     /// Corners counter-clockwise in tank coordinates.
     pub fn corners(&self) -> [[Real; 2]; 4] {
         let (l, r) = (-0.5 * self.breadth, 0.5 * self.breadth);
-        let (b, t) = (
-            self.bottom_above_axis,
-            self.bottom_above_axis + self.height,
-        );
+        let (b, t) = (self.bottom_above_axis, self.bottom_above_axis + self.height);
         [[l, b], [r, b], [r, t], [l, t]]
     }
 
@@ -77,7 +74,10 @@ impl TankShape {
         };
         let corners = self.corners_in(&pose);
         let mut low = corners.iter().map(|c| c[1]).fold(Real::INFINITY, Real::min);
-        let mut high = corners.iter().map(|c| c[1]).fold(Real::NEG_INFINITY, Real::max);
+        let mut high = corners
+            .iter()
+            .map(|c| c[1])
+            .fold(Real::NEG_INFINITY, Real::max);
         for _ in 0..200 {
             let mid = 0.5 * (low + high);
             if area_and_centroid(&clip_below(&corners, mid)).0 < liquid_area {
@@ -152,7 +152,8 @@ mod tests {
         // inertia B³/12 plus the shift of the centroid), exact to O(θ³).
         let (depth, theta) = (0.03, 1e-4);
         let area = 0.64 * depth;
-        let expected = 1000.0 * 9.81 * theta * (area * (0.10 + depth / 2.0) + 0.64_f64.powi(3) / 12.0);
+        let expected =
+            1000.0 * 9.81 * theta * (area * (0.10 + depth / 2.0) + 0.64_f64.powi(3) / 12.0);
         let m = PAPER_TANK.static_moment(theta, area, 1000.0);
         assert!((m / expected - 1.0).abs() < 1e-6, "{m} vs {expected}");
         assert!(PAPER_TANK.static_moment(-theta, area, 1000.0) < 0.0);

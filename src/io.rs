@@ -12,6 +12,20 @@ use std::path::{Path, PathBuf};
 pub const TIMESERIES_HEADER: &str =
     "t_s,theta_rad,theta_rate_rad_per_s,moment_per_width_Nm_per_m,tank_moment_Nm,force_x_N_per_m,force_y_N_per_m";
 
+/// Writes `bytes` to `path` through a temporary file and a rename, so that readers (and a
+/// resumed sweep) see either the old file or the whole new one, never a part.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut temporary = path.as_os_str().to_owned();
+    temporary.push(".tmp");
+    let temporary = PathBuf::from(temporary);
+    {
+        let mut file = File::create(&temporary)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+    }
+    std::fs::rename(&temporary, path)
+}
+
 /// Writes `timeseries.csv` rows (at most one per `interval` seconds, every step if 0) and
 /// VTK snapshots every `vtk_interval` seconds (never if `None`).
 pub struct RunWriter {
@@ -23,14 +37,25 @@ pub struct RunWriter {
 }
 
 impl RunWriter {
-    /// Creates the files in `dir` (which must exist).
+    /// Creates `timeseries.csv` (and `vtk/`) in `dir` (which must exist).
     pub fn create(
         dir: &Path,
         width: Real,
         interval: Real,
         vtk_interval: Option<Real>,
     ) -> std::io::Result<Self> {
-        let mut series = BufWriter::new(File::create(dir.join("timeseries.csv"))?);
+        Self::create_named(dir, &dir.join("timeseries.csv"), width, interval, vtk_interval)
+    }
+
+    /// As `create`, with the time series at `series_path`.
+    pub fn create_named(
+        dir: &Path,
+        series_path: &Path,
+        width: Real,
+        interval: Real,
+        vtk_interval: Option<Real>,
+    ) -> std::io::Result<Self> {
+        let mut series = BufWriter::new(File::create(series_path)?);
         writeln!(series, "{TIMESERIES_HEADER}")?;
         let vtk = match vtk_interval {
             Some(every) => Some(VtkSeries::create(&dir.join("vtk"), every)?),
@@ -72,7 +97,8 @@ impl RunWriter {
 
 impl Observer for RunWriter {
     fn step(&mut self, sample: &Sample, simulation: &Simulation) -> std::io::Result<()> {
-        if sample.time >= self.next_row {
+        // The closing sample (dt = 0) is always written: it ends the last analysed period.
+        if sample.time >= self.next_row || sample.dt == 0.0 {
             self.write_row(sample)?;
             self.next_row = sample.time + self.interval;
         }
@@ -131,7 +157,10 @@ impl VtkSeries {
             )?;
             for (t, fluid, boundary) in &self.frames {
                 let file = if pick == 0 { fluid } else { boundary };
-                writeln!(out, "<DataSet timestep=\"{t:.6}\" part=\"0\" file=\"{file}\"/>")?;
+                writeln!(
+                    out,
+                    "<DataSet timestep=\"{t:.6}\" part=\"0\" file=\"{file}\"/>"
+                )?;
             }
             writeln!(out, "</Collection>\n</VTKFile>")?;
             out.flush()?;
@@ -140,11 +169,14 @@ impl VtkSeries {
     }
 }
 
+/// A named point-data array: name, number of components, and the components of point k.
+type PointArray<'a> = (&'a str, usize, &'a dyn Fn(usize) -> Vec<Real>);
+
 fn write_points(
     out: &mut impl Write,
     x: &[Real],
     y: &[Real],
-    arrays: &[(&str, usize, &dyn Fn(usize) -> Vec<Real>)],
+    arrays: &[PointArray],
 ) -> std::io::Result<()> {
     let n = x.len();
     writeln!(out, "<?xml version=\"1.0\"?>")?;
@@ -313,7 +345,12 @@ pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String>
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         let parsed: Result<Vec<Real>, _> = columns
             .iter()
-            .map(|&c| fields.get(c).ok_or(()).and_then(|f| f.parse().map_err(|_| ())))
+            .map(|&c| {
+                fields
+                    .get(c)
+                    .ok_or(())
+                    .and_then(|f| f.parse().map_err(|_| ()))
+            })
             .collect();
         match parsed {
             Ok(values) if values.len() == 3 => {
@@ -325,13 +362,11 @@ pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String>
                 signal.moments.push(values[2]);
             }
             _ if !header_seen && signal.times.is_empty() => header_seen = true,
-            _ => {
-                return Err(format!(
-                    "line {}: expected numbers in columns {:?} (time, angle, moment), found `{line}`",
-                    number + 1,
-                    columns.map(|c| c + 1)
-                ))
-            }
+            _ => return Err(format!(
+                "line {}: expected numbers in columns {:?} (time, angle, moment), found `{line}`",
+                number + 1,
+                columns.map(|c| c + 1)
+            )),
         }
     }
     if signal.times.len() < 2 {

@@ -17,8 +17,10 @@ pub mod loads;
 pub mod motion;
 pub mod neighbors;
 pub mod particles;
+pub mod report;
 pub mod run;
 pub mod solver;
+pub mod sweep;
 pub mod viscosity;
 
 /// Floating-point type of every physical quantity (moments are small differences of large sums).

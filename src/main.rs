@@ -36,12 +36,50 @@ enum Command {
         /// Periods to simulate after settling, overriding the case.
         #[arg(long)]
         periods: Option<Real>,
+        /// Leading periods left out of the analysis, overriding the case.
+        #[arg(long)]
+        transient_periods: Option<Real>,
         /// Output folder.
         #[arg(long, default_value = "slosh-run")]
         out: PathBuf,
         /// Write VTK particle snapshots (ParaView) every T seconds of simulated time.
         #[arg(long, value_name = "T")]
         vtk_every: Option<Real>,
+    },
+    /// The frequency sweep: one run per roll frequency (in parallel), results.csv and the paper's
+    /// figures; finished frequencies are kept and skipped when run again.
+    Sweep {
+        /// Case file (TOML); the paper's case when omitted.
+        case: Option<PathBuf>,
+        /// Frequencies (rad/s), comma separated; default the paper's 32 from 0.24 to 8.21.
+        #[arg(long, value_delimiter = ',', conflicts_with = "range")]
+        omegas: Option<Vec<Real>>,
+        /// Evenly spaced frequencies FROM:TO:COUNT (rad/s).
+        #[arg(long, value_name = "FROM:TO:COUNT")]
+        range: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "slosh-sweep")]
+        out: PathBuf,
+        /// Recompute frequencies that are already finished.
+        #[arg(long)]
+        force: bool,
+        /// Measured or published points to overlay (CSV: omega, amplitude N·m, phase deg).
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Free-surface pictures at the sweep frequencies nearest to these (rad/s).
+        #[arg(long, value_delimiter = ',', default_value = "4.34,4.87")]
+        surface_omegas: Vec<Real>,
+        /// Multiplies the analysed periods of the window policy (2 doubles the window).
+        #[arg(long, default_value_t = 1.0)]
+        window_scale: Real,
+    },
+    /// Redraw every figure of a sweep folder from its results, without recomputing.
+    Report {
+        /// The sweep's output folder.
+        dir: PathBuf,
+        /// Measured or published points to overlay (CSV: omega, amplitude N·m, phase deg).
+        #[arg(long)]
+        reference: Option<PathBuf>,
     },
     /// Print the embedded default case (the paper's) as a TOML file to start from.
     Case,
@@ -75,9 +113,39 @@ fn main() -> Result<()> {
             case,
             omega,
             periods,
+            transient_periods,
             out,
             vtk_every,
-        } => run(case.as_deref(), omega, periods, &out, vtk_every),
+        } => run(
+            case.as_deref(),
+            Overrides {
+                omega,
+                periods,
+                transient_periods,
+            },
+            &out,
+            vtk_every,
+        ),
+        Command::Sweep {
+            case,
+            omegas,
+            range,
+            out,
+            force,
+            reference,
+            surface_omegas,
+            window_scale,
+        } => sweep(
+            case.as_deref(),
+            omegas,
+            range.as_deref(),
+            &out,
+            force,
+            reference.as_deref(),
+            &surface_omegas,
+            window_scale,
+        ),
+        Command::Report { dir, reference } => report(&dir, reference.as_deref()),
         Command::Case => {
             print!("{DEFAULT_CASE_TOML}");
             Ok(())
@@ -122,21 +190,36 @@ impl Observer for CliObserver {
     }
 }
 
-fn run(
-    case_path: Option<&Path>,
+/// Command-line values that replace the case's.
+struct Overrides {
     omega: Option<Real>,
     periods: Option<Real>,
+    transient_periods: Option<Real>,
+}
+
+fn run(
+    case_path: Option<&Path>,
+    overrides: Overrides,
     out: &Path,
     vtk_every: Option<Real>,
 ) -> Result<()> {
     let mut case = load_case(case_path)?;
-    if let Some(omega) = omega {
+    if let Some(omega) = overrides.omega {
         case.motion.omega = omega;
     }
-    if let Some(periods) = periods {
+    if let Some(periods) = overrides.periods {
         case.motion.periods = periods;
+        // Keep the transient inside a shortened run unless it was given too.
+        if overrides.transient_periods.is_none() && case.motion.transient_periods > periods - 1.0 {
+            case.motion.transient_periods = (periods - 1.0).max(0.0);
+            case.motion.ramp_periods = case.motion.ramp_periods.min(case.motion.transient_periods);
+        }
     }
-    case.validate().context("after the command-line overrides")?;
+    if let Some(transient) = overrides.transient_periods {
+        case.motion.transient_periods = transient;
+    }
+    case.validate()
+        .context("after the command-line overrides")?;
     if let Some(every) = vtk_every {
         if !(every.is_finite() && every > 0.0) {
             bail!("--vtk-every must be a positive number of seconds, got {every}");
@@ -176,14 +259,21 @@ fn run(
 }
 
 fn analyze(path: &Path, omega: Real, transient_periods: Real) -> Result<()> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let signal = read_signal(&text, signal_columns(&text))
         .map_err(anyhow::Error::msg)
         .with_context(|| format!("in {}", path.display()))?;
     let first = signal.times[0];
     let last = signal.times[signal.times.len() - 1];
     let window = whole_period_window(first, last, omega, transient_periods)?;
-    let r = response(&signal.times, &signal.angles, &signal.moments, omega, window)?;
+    let r = response(
+        &signal.times,
+        &signal.angles,
+        &signal.moments,
+        omega,
+        window,
+    )?;
     println!("omega_rad_per_s = {omega}");
     println!("analysis_start_s = {:.6}", window.start);
     println!("analysis_end_s = {:.6}", window.end);
@@ -193,5 +283,175 @@ fn analyze(path: &Path, omega: Real, transient_periods: Real) -> Result<()> {
     println!("phase_lag_deg = {:.3}", r.phase_lag.to_degrees());
     println!("in_phase = {:.6e}", r.in_phase());
     println!("counteracting = {:.6e}", r.counteracting());
+    Ok(())
+}
+
+/// Parses `FROM:TO:COUNT`.
+fn parse_range(text: &str) -> Result<Vec<Real>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        bail!("--range must be FROM:TO:COUNT, got `{text}`");
+    }
+    let from: Real = parts[0].parse().with_context(|| format!("--range FROM `{}`", parts[0]))?;
+    let to: Real = parts[1].parse().with_context(|| format!("--range TO `{}`", parts[1]))?;
+    let count: usize = parts[2].parse().with_context(|| format!("--range COUNT `{}`", parts[2]))?;
+    if count == 0 {
+        bail!("--range COUNT must be at least 1");
+    }
+    Ok(slosh::sweep::evenly_spaced(from, to, count))
+}
+
+/// Progress of a sweep: one overall bar and a line per running frequency.
+struct SweepBars {
+    multi: indicatif::MultiProgress,
+    overall: ProgressBar,
+    running: std::sync::Mutex<Vec<(Real, ProgressBar)>>,
+}
+
+impl slosh::sweep::SweepObserver for SweepBars {
+    fn started(&self, omega: Real, _end: Real) {
+        let bar = self.multi.add(ProgressBar::new(1000));
+        bar.set_style(
+            ProgressStyle::with_template("  ω = {prefix:>6} rad/s {bar:30} {percent:>3}% {msg}")
+                .expect("valid template"),
+        );
+        bar.set_prefix(format!("{omega:.3}"));
+        self.running.lock().expect("not poisoned").push((omega, bar));
+    }
+
+    fn progress(&self, omega: Real, time: Real, end: Real) {
+        let running = self.running.lock().expect("not poisoned");
+        if let Some((_, bar)) = running.iter().find(|(w, _)| *w == omega) {
+            let fraction = if time < 0.0 { 0.0 } else { time / end };
+            bar.set_position((fraction * 1000.0) as u64);
+            bar.set_message(format!("t = {time:.2} of {end:.2} s"));
+        }
+    }
+
+    fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
+        let mut running = self.running.lock().expect("not poisoned");
+        if let Some(k) = running.iter().position(|(w, _)| *w == result.omega) {
+            let (_, bar) = running.remove(k);
+            bar.finish_and_clear();
+            self.multi.remove(&bar);
+        }
+        self.overall.inc(1);
+        let how = if computed { "computed" } else { "already done" };
+        self.overall.println(format!(
+            "ω = {:.3} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
+            result.omega, result.amplitude_nm, result.phase_lag_deg
+        ));
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    case_path: Option<&Path>,
+    omegas: Option<Vec<Real>>,
+    range: Option<&str>,
+    out: &Path,
+    force: bool,
+    reference: Option<&Path>,
+    surface_omegas: &[Real],
+    window_scale: Real,
+) -> Result<()> {
+    let case = load_case(case_path)?;
+    let omegas = match (omegas, range) {
+        (Some(list), _) => list,
+        (None, Some(range)) => parse_range(range)?,
+        (None, None) => slosh::sweep::paper_omegas(),
+    };
+    if let Some(bad) = omegas.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+        bail!("every frequency must be a positive number of rad/s, got {bad}");
+    }
+    if !(window_scale.is_finite() && window_scale > 0.0) {
+        bail!("--window-scale must be positive, got {window_scale}");
+    }
+    // Every frequency's case must be valid too (e.g. its window).
+    for &omega in &omegas {
+        slosh::sweep::frequency_case(&case, omega, window_scale)
+            .validate()
+            .with_context(|| format!("the case at ω = {omega} rad/s"))?;
+    }
+    let folder = slosh::sweep::SweepFolder::open(out, &case)?;
+    if let Some(reference) = reference {
+        let text = std::fs::read_to_string(reference)
+            .with_context(|| format!("reading {}", reference.display()))?;
+        slosh::report::Reference::from_csv(&text)
+            .map_err(anyhow::Error::msg)
+            .with_context(|| format!("in {}", reference.display()))?;
+        std::fs::write(out.join("reference.csv"), text)?;
+    }
+    // Surface pictures at the sweep frequencies nearest to those asked for.
+    let surface: Vec<Real> = surface_omegas
+        .iter()
+        .filter_map(|target| {
+            omegas
+                .iter()
+                .cloned()
+                .min_by(|a, b| (a - target).abs().total_cmp(&(b - target).abs()))
+        })
+        .collect();
+    let multi = indicatif::MultiProgress::new();
+    let overall = multi.add(ProgressBar::new(omegas.len() as u64));
+    overall.set_style(
+        ProgressStyle::with_template("sweep {bar:40} {pos}/{len} frequencies [{elapsed_precise}, eta {eta}]")
+            .expect("valid template"),
+    );
+    let bars = SweepBars {
+        multi,
+        overall,
+        running: std::sync::Mutex::new(Vec::new()),
+    };
+    let started = Instant::now();
+    let outcome = slosh::sweep::run_sweep(&case, &omegas, window_scale, &folder, force, &surface, &bars);
+    bars.overall.finish_and_clear();
+    let outcome = outcome?;
+    println!(
+        "{} frequencies computed, {} already done, in {:.1} s",
+        outcome.computed.len(),
+        outcome.skipped.len(),
+        started.elapsed().as_secs_f64()
+    );
+    report(out, None)
+}
+
+fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
+    let case_path = dir.join("case.toml");
+    let case = load_case(Some(&case_path))
+        .with_context(|| format!("{} is not a sweep folder", dir.display()))?;
+    let folder = slosh::sweep::SweepFolder::open(dir, &case)?;
+    let results = folder.write_results_csv()?;
+    if results.is_empty() {
+        bail!("{} holds no finished frequency yet", dir.display());
+    }
+    let reference_path = reference
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| dir.join("reference.csv"));
+    let reference = if reference_path.exists() {
+        let text = std::fs::read_to_string(&reference_path)?;
+        slosh::report::Reference::from_csv(&text)
+            .map_err(anyhow::Error::msg)
+            .with_context(|| format!("in {}", reference_path.display()))?
+    } else {
+        slosh::report::Reference::default()
+    };
+    let figures = dir.join("figures");
+    let mut files = slosh::report::draw_response_figures(&figures, &case, &results, &reference)?;
+    for r in &results {
+        for which in ["theta0", "thetamax"] {
+            let path = folder.surface_path(r.omega, which);
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                let snapshot = slosh::sweep::Snapshot::from_csv(&text)
+                    .with_context(|| format!("reading {}", path.display()))?;
+                let stem = figures.join(format!("surface_omega_{:.4}_{which}", r.omega));
+                files.extend(slosh::report::draw_surface_figure(&stem, &case, &snapshot, r.omega)?);
+            }
+        }
+    }
+    println!("results: {}", dir.join("results.csv").display());
+    for file in files {
+        println!("figure: {}", file.display());
+    }
     Ok(())
 }

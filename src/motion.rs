@@ -58,13 +58,19 @@ impl Rotation {
     /// Tank → earth.
     #[inline]
     pub fn to_earth(&self, p: [Real; 2]) -> [Real; 2] {
-        [self.cos * p[0] - self.sin * p[1], self.sin * p[0] + self.cos * p[1]]
+        [
+            self.cos * p[0] - self.sin * p[1],
+            self.sin * p[0] + self.cos * p[1],
+        ]
     }
 
     /// Earth → tank.
     #[inline]
     pub fn to_tank(&self, p: [Real; 2]) -> [Real; 2] {
-        [self.cos * p[0] + self.sin * p[1], -self.sin * p[0] + self.cos * p[1]]
+        [
+            self.cos * p[0] + self.sin * p[1],
+            -self.sin * p[0] + self.cos * p[1],
+        ]
     }
 }
 
@@ -83,6 +89,16 @@ pub struct HarmonicRoll {
 }
 
 impl HarmonicRoll {
+    /// The roll of a case's `[motion]` section.
+    pub fn of_case(case: &crate::case::Case) -> Self {
+        Self {
+            heel: case.motion.heel_deg.to_radians(),
+            amplitude: case.roll_amplitude(),
+            omega: case.motion.omega,
+            ramp_duration: case.motion.ramp_periods * case.period(),
+        }
+    }
+
     /// Ramp factor s(t) and its derivative.
     fn ramp(&self, t: Real) -> (Real, Real) {
         if t <= 0.0 {

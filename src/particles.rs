@@ -90,7 +90,10 @@ mod tests {
         for k in 0..5 {
             let v = p.id[k] as Real;
             assert_eq!((p.x[k], p.y[k], p.vx[k]), (v, 10.0 + v, 20.0 + v));
-            assert_eq!((p.density[k], p.pressure[k], p.mass[k]), (1000.0 + v, v, 1.0 + v));
+            assert_eq!(
+                (p.density[k], p.pressure[k], p.mass[k]),
+                (1000.0 + v, v, 1.0 + v)
+            );
         }
     }
 }

@@ -118,6 +118,18 @@ pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, R
     let mut simulation = Simulation::new(case);
     let end = case.motion.periods * case.period();
     settle(&mut simulation, end, observer)?;
+    run_settled(simulation, case, observer)
+}
+
+/// Runs the motion of `case` from an already settled simulation (the settled state does not
+/// depend on the roll frequency, so a sweep settles once). Gives exactly what `run_case` gives.
+pub fn run_settled(
+    mut simulation: Simulation,
+    case: &Case,
+    observer: &mut dyn Observer,
+) -> Result<RunResult, RunError> {
+    simulation.set_motion(crate::motion::HarmonicRoll::of_case(case));
+    let end = case.motion.periods * case.period();
     let settling_steps = simulation.steps();
     let settling_residual_speed = max_speed(&simulation);
     let (mut times, mut angles, mut moments) = (Vec::new(), Vec::new(), Vec::new());
@@ -140,10 +152,18 @@ pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, R
         observer.step(&sample, &simulation)?;
         observer.progress(simulation.time(), start, end);
     }
+    // The state at the end closes the last period.
     let (pose, loads) = simulation.current_loads();
-    times.push(simulation.time());
+    let last = Sample {
+        time: simulation.time(),
+        pose,
+        loads,
+        dt: 0.0,
+    };
+    times.push(last.time);
     angles.push(pose.angle);
     moments.push(loads.moment);
+    observer.step(&last, &simulation)?;
     let steps = simulation.steps() - settling_steps;
     let window = whole_period_window(
         0.0,

@@ -54,11 +54,13 @@ pub enum SimulationError {
     },
     /// The boundary criterion drove the time step to a vanishing value.
     #[error(
-        "at t = {time:.6} s the time step collapsed to {dt:.3e} s (a particle is {distance:.3e} m from a wall): the run is unstable"
+        "at t = {time:.6} s the time step collapsed to {dt:.3e} s: fluid particle {particle} is {distance:.3e} m from a wall (boundary criterion of section 3.5); the run is unstable"
     )]
     TimeStepCollapsed {
         /// Simulated time (s).
         time: Real,
+        /// Id of the particle closest to a wall.
+        particle: u32,
         /// The step (s).
         dt: Real,
         /// Smallest normal distance to a boundary particle (m).
@@ -201,11 +203,8 @@ impl Simulation {
             sound_speed: case.sph.sound_speed,
             smoothing_length: h,
         };
-        let wall = RepulsiveForce::new(
-            h,
-            case.sph.sound_speed,
-            case.sph.boundary_force_coefficient,
-        );
+        let wall =
+            RepulsiveForce::new(h, case.sph.sound_speed, case.sph.boundary_force_coefficient);
         let tank = case.tank_shape();
         let boundary = BoundaryParticles::for_tank(&tank, case.sph.boundary_spacing);
         let fluid = Self::initial_lattice(case, &eos);
@@ -219,12 +218,7 @@ impl Simulation {
                 viscosity,
                 wall,
             },
-            motion: HarmonicRoll {
-                heel: case.motion.heel_deg.to_radians(),
-                amplitude: case.roll_amplitude(),
-                omega: case.motion.omega,
-                ramp_duration: case.motion.ramp_periods * case.period(),
-            },
+            motion: HarmonicRoll::of_case(case),
             tank,
             settling_time: case.run.settling_time,
             settling_damping_rate: SETTLING_DAMPING * (GRAVITY / case.sph.particle_spacing).sqrt(),
@@ -337,7 +331,9 @@ impl Simulation {
         let corners = tank.corners_in(&pose);
         let (x_min, x_max) = corners
             .iter()
-            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), c| (a.min(c[0]), b.max(c[0])));
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), c| {
+                (a.min(c[0]), b.max(c[0]))
+            });
         let y_min = corners.iter().map(|c| c[1]).fold(Real::INFINITY, Real::min);
         // Lattice rows from the lowest corner up; take rows until the count reaches the area.
         let target = (case.tank.breadth * case.liquid.depth / (dp * dp)).round() as usize;
@@ -366,7 +362,11 @@ impl Simulation {
                 break;
             }
         }
-        let surface = points.iter().map(|p| p[1]).fold(Real::NEG_INFINITY, Real::max) + 0.5 * dp;
+        let surface = points
+            .iter()
+            .map(|p| p[1])
+            .fold(Real::NEG_INFINITY, Real::max)
+            + 0.5 * dp;
         let rho0 = case.liquid.density;
         let mut fluid = FluidParticles::default();
         for p in points {
@@ -437,8 +437,16 @@ impl Simulation {
         };
         let dt = limits.step().min(max_dt);
         if limits.step() < MIN_STEP_FRACTION * self.viscous_step {
+            let closest = (0..self.rates.len())
+                .min_by(|&a, &b| {
+                    self.rates[a]
+                        .nearest_wall
+                        .total_cmp(&self.rates[b].nearest_wall)
+                })
+                .unwrap_or(0);
             return Err(SimulationError::TimeStepCollapsed {
                 time: t,
+                particle: self.fluid.id.get(closest).copied().unwrap_or(0),
                 dt: limits.step(),
                 distance: nearest_wall,
             });
@@ -712,11 +720,8 @@ fn particle_rates(
         let m_j = fluid.mass[j];
         let rho_j = fluid.density[j];
         density_rate += m_j * v_dot_r * grad;
-        let pi_ij = physics
-            .viscosity
-            .pi(v_dot_r, r2, 0.5 * (rho_i + rho_j));
-        let coefficient =
-            m_j * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
+        let pi_ij = physics.viscosity.pi(v_dot_r, r2, 0.5 * (rho_i + rho_j));
+        let coefficient = m_j * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
         ax -= coefficient * dx;
         ay -= coefficient * dy;
     }

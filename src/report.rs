@@ -1,0 +1,400 @@
+//! The paper's figures from a sweep's results: moment amplitude (fig. 7), phase lag (fig. 6),
+//! phase diagram (fig. 8), and free-surface pictures (figs. 9-12), each as PNG and SVG.
+
+use crate::case::Case;
+use crate::geometry::sloshing_frequency;
+use crate::motion::Pose;
+use crate::sweep::{FrequencyResult, Snapshot};
+use crate::Real;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Measured or published points to overlay: ω (rad/s), amplitude (N·m), phase lag (degrees).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Reference {
+    /// (ω, amplitude, phase) rows.
+    pub points: Vec<[Real; 3]>,
+}
+
+impl Reference {
+    /// Parses a CSV of `omega,amplitude,phase` (header line and `#` comments allowed).
+    pub fn from_csv(text: &str) -> Result<Self, String> {
+        let mut points = Vec::new();
+        for (number, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let values: Result<Vec<Real>, _> =
+                line.split(',').take(3).map(|v| v.trim().parse()).collect();
+            match values {
+                Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => {
+                    points.push([v[0], v[1], v[2]])
+                }
+                _ if points.is_empty() && number == 0 => {}
+                _ => {
+                    return Err(format!(
+                        "line {}: expected `omega,amplitude,phase` numbers, found `{line}`",
+                        number + 1
+                    ))
+                }
+            }
+        }
+        Ok(Self { points })
+    }
+}
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+#[error("drawing {path}: {message}")]
+pub struct ReportError {
+    /// The figure file.
+    pub path: String,
+    /// What failed.
+    pub message: String,
+}
+
+const FONT: &str = "dejavu-sans";
+const SIZE: (u32, u32) = (900, 600);
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The embedded DejaVu Sans: figures render the same on a machine without fonts.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+/// Draws one figure into a PNG and an SVG with the same `draw` function.
+fn both_formats(
+    stem: &Path,
+    size: (u32, u32),
+    draw: &dyn Fn(&DrawingArea<SVGBackend, Shift>, bool) -> Result<(), String>,
+    draw_png: &dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
+) -> Result<Vec<PathBuf>, ReportError> {
+    register_font();
+    // Appended, not `with_extension`: stems hold frequencies like `omega_4.3400`.
+    let svg = PathBuf::from(format!("{}.svg", stem.display()));
+    let png = PathBuf::from(format!("{}.png", stem.display()));
+    let fail = |path: &Path| {
+        let path = path.display().to_string();
+        move |message: String| ReportError {
+            path: path.clone(),
+            message,
+        }
+    };
+    {
+        let area = SVGBackend::new(&svg, size).into_drawing_area();
+        draw(&area, true).map_err(fail(&svg))?;
+        area.present().map_err(|e| fail(&svg)(e.to_string()))?;
+    }
+    {
+        let area = BitMapBackend::new(&png, size).into_drawing_area();
+        draw_png(&area).map_err(fail(&png))?;
+        area.present().map_err(|e| fail(&png)(e.to_string()))?;
+    }
+    Ok(vec![png, svg])
+}
+
+/// A scatter-and-line chart of y against x, with vertical marks at the sloshing frequencies.
+struct Chart<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    sph: Vec<(Real, Real)>,
+    reference: Vec<(Real, Real)>,
+    line: Option<(&'a str, Vec<(Real, Real)>)>,
+    marks: Vec<(String, Real)>,
+    equal_axes: bool,
+}
+
+fn range_of(values: impl Iterator<Item = Real>) -> (Real, Real) {
+    let (mut low, mut high) = (Real::INFINITY, Real::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        low = low.min(v);
+        high = high.max(v);
+    }
+    if !low.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (high - low).max(1e-9);
+    (low - pad, high + pad)
+}
+
+impl Chart<'_> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(|e| e.to_string())?;
+        let all = self
+            .sph
+            .iter()
+            .chain(&self.reference)
+            .chain(self.line.iter().flat_map(|(_, l)| l.iter()));
+        let (mut x0, mut x1) = range_of(all.clone().map(|p| p.0));
+        let (mut y0, mut y1) = range_of(all.map(|p| p.1));
+        if self.equal_axes {
+            x0 = x0.min(0.0);
+            y0 = y0.min(0.0);
+            let span = (x1 - x0).max(y1 - y0);
+            x1 = x0 + span;
+            y1 = y0 + span;
+        }
+        let mut chart = ChartBuilder::on(area)
+            .caption(self.title, (FONT, 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(self.x_label)
+            .y_desc(self.y_label)
+            .label_style((FONT, 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (label, x) in &self.marks {
+            if *x > x0 && *x < x1 {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(*x, y0), (*x, y1)],
+                        ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        label.clone(),
+                        (*x, y1 - 0.04 * (y1 - y0)),
+                        (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
+                    )))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        if let Some((label, line)) = &self.line {
+            chart
+                .draw_series(LineSeries::new(line.iter().cloned(), GREEN.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(*label)
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], GREEN.stroke_width(2)));
+        }
+        chart
+            .draw_series(LineSeries::new(self.sph.iter().cloned(), BLUE.stroke_width(1)))
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(
+                self.sph
+                    .iter()
+                    .map(|p| Circle::new(*p, 4, BLUE.filled())),
+            )
+            .map_err(|e| e.to_string())?
+            .label("SPH (slosh)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.filled()));
+        if !self.reference.is_empty() {
+            chart
+                .draw_series(
+                    self.reference
+                        .iter()
+                        .map(|p| TriangleMarker::new(*p, 6, RED.filled())),
+                )
+                .map_err(|e| e.to_string())?
+                .label("reference")
+                .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, RED.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 15))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}
+
+/// The sloshing frequencies ω_1, ω_2, ... of the case, for the vertical marks.
+fn sloshing_marks(case: &Case) -> Vec<(String, Real)> {
+    (1..=4)
+        .map(|n| {
+            (
+                format!("ω{n}"),
+                sloshing_frequency(n, case.tank.breadth, case.liquid.depth),
+            )
+        })
+        .collect()
+}
+
+fn chart_files(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, ReportError> {
+    both_formats(stem, SIZE, &|area, _| chart.draw(area), &|area| chart.draw(area))
+}
+
+/// Draws the amplitude, phase-lag and phase-diagram figures into `dir`; returns the files.
+pub fn draw_response_figures(
+    dir: &Path,
+    case: &Case,
+    results: &[FrequencyResult],
+    reference: &Reference,
+) -> Result<Vec<PathBuf>, ReportError> {
+    std::fs::create_dir_all(dir).map_err(|e| ReportError {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let marks = sloshing_marks(case);
+    let quasi_static: Vec<(Real, Real)> = results
+        .iter()
+        .map(|r| (r.omega, r.quasi_static_amplitude_nm))
+        .collect();
+    let mut files = chart_files(
+        &dir.join("amplitude"),
+        &Chart {
+            title: "Moment amplitude (first harmonic), cf. paper fig. 7",
+            x_label: "ω (rad/s)",
+            y_label: "moment amplitude (N·m)",
+            sph: results.iter().map(|r| (r.omega, r.amplitude_nm)).collect(),
+            reference: reference.points.iter().map(|p| (p[0], p[1])).collect(),
+            line: Some(("quasi-static", quasi_static)),
+            marks: marks.clone(),
+            equal_axes: false,
+        },
+    )?;
+    files.extend(chart_files(
+        &dir.join("phase_lag"),
+        &Chart {
+            title: "Phase lag of the moment behind the roll, cf. paper fig. 6",
+            x_label: "ω (rad/s)",
+            y_label: "phase lag (degrees)",
+            sph: results.iter().map(|r| (r.omega, r.phase_lag_deg)).collect(),
+            reference: reference.points.iter().map(|p| (p[0], p[2])).collect(),
+            line: None,
+            marks,
+            equal_axes: false,
+        },
+    )?);
+    files.extend(chart_files(
+        &dir.join("phase_diagram"),
+        &Chart {
+            title: "Phase diagram, cf. paper fig. 8",
+            x_label: "M·cos φ, in phase with the roll (N·m)",
+            y_label: "M·sin φ, counteracting (N·m)",
+            sph: results
+                .iter()
+                .map(|r| (r.in_phase_nm, r.counteracting_nm))
+                .collect(),
+            reference: reference
+                .points
+                .iter()
+                .map(|p| {
+                    let phase = p[2].to_radians();
+                    (p[1] * phase.cos(), p[1] * phase.sin())
+                })
+                .collect(),
+            line: None,
+            marks: Vec::new(),
+            equal_axes: true,
+        },
+    )?);
+    Ok(files)
+}
+
+/// Colour of a value in [0, 1] on a blue-to-red scale.
+fn colour(value: Real) -> RGBColor {
+    let v = value.clamp(0.0, 1.0);
+    RGBColor((255.0 * v) as u8, (80.0 + 100.0 * (1.0 - (2.0 * v - 1.0).abs())) as u8, (255.0 * (1.0 - v)) as u8)
+}
+
+fn draw_surface<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    case: &Case,
+    snapshot: &Snapshot,
+    title: &str,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let pose = Pose {
+        angle: snapshot.angle,
+        angular_velocity: 0.0,
+    };
+    let corners = case.tank_shape().corners_in(&pose);
+    let (x0, x1) = range_of(corners.iter().map(|c| c[0]));
+    let (y0, _) = range_of(corners.iter().map(|c| c[1]));
+    // Show the lower part of the tank where the liquid is, at equal scales.
+    let y1 = y0 + (x1 - x0) * 0.4;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 20))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .label_style((FONT, 13))
+        .disable_mesh()
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let outline: Vec<(Real, Real)> = corners
+        .iter()
+        .chain(std::iter::once(&corners[0]))
+        .map(|c| (c[0], c[1]))
+        .collect();
+    chart
+        .draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))
+        .map_err(|e| e.to_string())?;
+    let p_max = snapshot
+        .particles
+        .iter()
+        .map(|p| p[4])
+        .fold(1.0, Real::max);
+    chart
+        .draw_series(
+            snapshot
+                .particles
+                .iter()
+                .map(|p| Circle::new((p[0], p[1]), 2, colour(p[4] / p_max).filled())),
+        )
+        .map_err(|e| e.to_string())?;
+    // Velocity vectors: the fastest particle's arrow is 4% of the tank breadth.
+    let v_max = snapshot
+        .particles
+        .iter()
+        .map(|p| p[2].hypot(p[3]))
+        .fold(1e-9, Real::max);
+    let scale = 0.04 * case.tank.breadth / v_max;
+    chart
+        .draw_series(snapshot.particles.iter().step_by(2).map(|p| {
+            PathElement::new(
+                [(p[0], p[1]), (p[0] + scale * p[2], p[1] + scale * p[3])],
+                BLACK.mix(0.6).stroke_width(1),
+            )
+        }))
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Free-surface picture of one snapshot (particles coloured by pressure, velocity vectors, the
+/// tank outline in its rolled position), as `stem`.png and .svg.
+pub fn draw_surface_figure(
+    stem: &Path,
+    case: &Case,
+    snapshot: &Snapshot,
+    omega: Real,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let title = format!(
+        "ω = {omega:.2} rad/s, θ = {:.1}°, t = {:.2} s (colour: pressure, arrows: velocity)",
+        snapshot.angle.to_degrees(),
+        snapshot.time
+    );
+    let size = (1100, 500);
+    both_formats(
+        stem,
+        size,
+        &|area, _| draw_surface(area, case, snapshot, &title),
+        &|area| draw_surface(area, case, snapshot, &title),
+    )
+}

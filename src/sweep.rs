@@ -1,0 +1,603 @@
+//! Frequency sweeps: one independent run per roll frequency, in parallel, each result written
+//! atomically the moment it finishes, so an interrupted sweep resumes where it stopped.
+
+use crate::case::Case;
+use crate::io::{write_atomically, RunWriter};
+use crate::run::{run_settled, settle, Observer, RunError, Sample, Silent};
+use crate::solver::Simulation;
+use crate::Real;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The paper's sweep: 32 frequencies evenly spaced from 0.24 to 8.21 rad/s (conventions).
+pub fn paper_omegas() -> Vec<Real> {
+    evenly_spaced(0.24, 8.21, 32)
+}
+
+/// `count` values from `from` to `to` inclusive.
+pub fn evenly_spaced(from: Real, to: Real, count: usize) -> Vec<Real> {
+    match count {
+        0 => Vec::new(),
+        1 => vec![from],
+        _ => (0..count)
+            .map(|k| from + (to - from) * k as Real / (count - 1) as Real)
+            .collect(),
+    }
+}
+
+/// How long one frequency is simulated, in periods of the roll.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MotionWindow {
+    /// Smooth start, in periods.
+    pub ramp_periods: Real,
+    /// Left out of the analysis, in periods.
+    pub transient_periods: Real,
+    /// Analysed, in whole periods.
+    pub analysed_periods: Real,
+}
+
+impl MotionWindow {
+    /// Total periods simulated.
+    pub fn periods(&self) -> Real {
+        self.transient_periods + self.analysed_periods
+    }
+}
+
+/// The window policy. With T = 2π/ω and T_1 = 2π/ω_1 the first sloshing period:
+/// - from ω_1/2 up: free sloshing excited by the start decays over a few T_1, so the transient
+///   is max(3, ⌈2 T_1/T⌉) periods and as many are analysed;
+/// - below ω_1/2 the response is nearly quasi-static and a period is long: the transient is
+///   2 T_1 of time (at least the ramp) and one period is analysed (the cap).
+///
+/// The ramp lasts min(1 period, T_1). `scale` multiplies the analysed periods (2 doubles the
+/// window, as in the README's convergence table).
+pub fn window_policy(omega: Real, omega_1: Real, scale: Real) -> MotionWindow {
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let first_period = 2.0 * std::f64::consts::PI / omega_1;
+    let ramp_periods = (first_period / period).min(1.0);
+    let (transient_periods, analysed) = if period > 2.0 * first_period {
+        ((2.0 * first_period / period).max(ramp_periods), 1.0)
+    } else {
+        let n = (2.0 * first_period / period).ceil().max(3.0);
+        (n, n)
+    };
+    MotionWindow {
+        ramp_periods,
+        transient_periods,
+        analysed_periods: (analysed * scale).round().max(1.0),
+    }
+}
+
+/// Result of one frequency of a sweep (tank moments in N·m: 2D moments times the width).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrequencyResult {
+    /// Roll frequency ω (rad/s).
+    pub omega: Real,
+    /// ω/ω_1, ω_1 the linear first sloshing frequency.
+    pub omega_ratio: Real,
+    /// First-harmonic amplitude of the tank moment (N·m).
+    pub amplitude_nm: Real,
+    /// Phase lag of the moment behind the roll (degrees, in (−90, 270]).
+    pub phase_lag_deg: Real,
+    /// In-phase part M·cos φ (N·m).
+    pub in_phase_nm: Real,
+    /// Counteracting part M·sin φ (N·m).
+    pub counteracting_nm: Real,
+    /// Quasi-static first-harmonic amplitude (N·m), from the exact geometry.
+    pub quasi_static_amplitude_nm: Real,
+    /// The window simulated.
+    pub window: MotionWindow,
+    /// Whole periods analysed.
+    pub periods_analysed: usize,
+    /// Time steps of the motion phase.
+    pub steps: u64,
+    /// Wall-clock seconds of this frequency's motion phase.
+    pub wall_seconds: Real,
+    /// Fingerprint of the sweep's case (hex), to never mix results of different cases.
+    pub case_fingerprint: String,
+}
+
+/// Why a sweep stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The folder holds results of another case.
+    #[error(
+        "the folder {folder} holds a sweep of another case (fingerprint {existing}, see {folder}/case.toml); this case has fingerprint {requested}: use another --out folder"
+    )]
+    OtherCase {
+        /// The output folder.
+        folder: String,
+        /// Fingerprint stored in the folder.
+        existing: String,
+        /// Fingerprint of the case asked for.
+        requested: String,
+    },
+    /// A frequency's run failed (the others were kept).
+    #[error("ω = {omega} rad/s failed: {error}")]
+    Run {
+        /// The frequency.
+        omega: Real,
+        /// What happened.
+        error: RunError,
+    },
+    /// Files could not be read or written.
+    #[error("{context}: {error}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The error.
+        error: std::io::Error,
+    },
+    /// A stored result could not be read.
+    #[error("{path}: {message}")]
+    Corrupt {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+fn io_error(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> SweepError {
+    let context = context.into();
+    move |error| SweepError::Io { context, error }
+}
+
+/// A sweep's output folder: `case.toml`, `runs/` (one result and one time series per frequency),
+/// `results.csv` and `figures/`.
+#[derive(Debug, Clone)]
+pub struct SweepFolder {
+    dir: PathBuf,
+    fingerprint: String,
+}
+
+/// Name stem of a frequency's files.
+fn stem(omega: Real) -> String {
+    format!("omega_{omega:.4}")
+}
+
+impl SweepFolder {
+    /// Opens (creating if needed) the folder for `case`, refusing one that holds another case.
+    pub fn open(dir: &Path, case: &Case) -> Result<Self, SweepError> {
+        let fingerprint = format!("{:016x}", case.fingerprint());
+        std::fs::create_dir_all(dir.join("runs"))
+            .map_err(io_error(format!("creating {}", dir.display())))?;
+        let case_path = dir.join("case.toml");
+        if case_path.exists() {
+            let text = std::fs::read_to_string(&case_path)
+                .map_err(io_error(format!("reading {}", case_path.display())))?;
+            let existing = match Case::from_toml(&text) {
+                Ok(stored) => format!("{:016x}", stored.fingerprint()),
+                Err(_) => "unreadable".to_string(),
+            };
+            if existing != fingerprint {
+                return Err(SweepError::OtherCase {
+                    folder: dir.display().to_string(),
+                    existing,
+                    requested: fingerprint,
+                });
+            }
+        } else {
+            write_atomically(&case_path, case.to_toml().as_bytes())
+                .map_err(io_error(format!("writing {}", case_path.display())))?;
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            fingerprint,
+        })
+    }
+
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Path of a frequency's result file.
+    pub fn result_path(&self, omega: Real) -> PathBuf {
+        self.dir.join("runs").join(format!("{}.toml", stem(omega)))
+    }
+
+    /// Path of a frequency's time series.
+    pub fn series_path(&self, omega: Real) -> PathBuf {
+        self.dir.join("runs").join(format!("{}_timeseries.csv", stem(omega)))
+    }
+
+    /// Path of a frequency's free-surface snapshot at `which` ("theta0" or "thetamax").
+    pub fn surface_path(&self, omega: Real, which: &str) -> PathBuf {
+        self.dir
+            .join("runs")
+            .join(format!("{}_surface_{which}.csv", stem(omega)))
+    }
+
+    /// The finished result of ω, if any (of this case).
+    pub fn finished(&self, omega: Real) -> Result<Option<FrequencyResult>, SweepError> {
+        let path = self.result_path(omega);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let text = std::fs::read_to_string(&path)
+            .map_err(io_error(format!("reading {}", path.display())))?;
+        let result: FrequencyResult = toml::from_str(&text).map_err(|e| SweepError::Corrupt {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Ok((result.case_fingerprint == self.fingerprint).then_some(result))
+    }
+
+    /// Every finished result in the folder, by increasing ω.
+    pub fn all_results(&self) -> Result<Vec<FrequencyResult>, SweepError> {
+        let runs = self.dir.join("runs");
+        let mut results = Vec::new();
+        let entries =
+            std::fs::read_dir(&runs).map_err(io_error(format!("reading {}", runs.display())))?;
+        for entry in entries {
+            let path = entry.map_err(io_error("listing runs"))?.path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let text = std::fs::read_to_string(&path)
+                    .map_err(io_error(format!("reading {}", path.display())))?;
+                let result: FrequencyResult =
+                    toml::from_str(&text).map_err(|e| SweepError::Corrupt {
+                        path: path.display().to_string(),
+                        message: e.to_string(),
+                    })?;
+                if result.case_fingerprint == self.fingerprint {
+                    results.push(result);
+                }
+            }
+        }
+        results.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+        Ok(results)
+    }
+
+    fn write_result(&self, result: &FrequencyResult) -> Result<(), SweepError> {
+        let path = self.result_path(result.omega);
+        let text = toml::to_string(result).expect("a result serialises");
+        write_atomically(&path, text.as_bytes())
+            .map_err(io_error(format!("writing {}", path.display())))
+    }
+
+    /// Writes `results.csv` from every finished result.
+    pub fn write_results_csv(&self) -> Result<Vec<FrequencyResult>, SweepError> {
+        let results = self.all_results()?;
+        let mut text = String::from(RESULTS_HEADER);
+        text.push('\n');
+        for r in &results {
+            text.push_str(&format!(
+                "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{:.2}\n",
+                r.omega,
+                r.omega_ratio,
+                r.amplitude_nm,
+                r.phase_lag_deg,
+                r.in_phase_nm,
+                r.counteracting_nm,
+                r.quasi_static_amplitude_nm,
+                r.periods_analysed,
+                r.steps,
+                r.wall_seconds
+            ));
+        }
+        let path = self.dir.join("results.csv");
+        write_atomically(&path, text.as_bytes())
+            .map_err(io_error(format!("writing {}", path.display())))?;
+        Ok(results)
+    }
+}
+
+/// Header of `results.csv`; units in the names.
+pub const RESULTS_HEADER: &str = "omega_rad_per_s,omega_over_omega1,amplitude_Nm,phase_lag_deg,in_phase_Nm,counteracting_Nm,quasi_static_amplitude_Nm,periods_analysed,steps,wall_seconds";
+
+/// Receives the progress of a sweep from several threads at once.
+pub trait SweepObserver: Sync {
+    /// A frequency started; `end` is its simulated duration (s).
+    fn started(&self, _omega: Real, _end: Real) {}
+    /// A frequency reached time `time` of `end`.
+    fn progress(&self, _omega: Real, _time: Real, _end: Real) {}
+    /// A frequency finished (or was found finished).
+    fn finished(&self, _result: &FrequencyResult, _computed: bool) {}
+}
+
+/// Ignores a sweep's progress.
+pub struct QuietSweep;
+impl SweepObserver for QuietSweep {}
+
+/// What a sweep did.
+#[derive(Debug, Clone, Default)]
+pub struct SweepOutcome {
+    /// Frequencies computed now.
+    pub computed: Vec<Real>,
+    /// Frequencies found finished and skipped.
+    pub skipped: Vec<Real>,
+    /// Every result of the folder after the sweep, by increasing ω.
+    pub results: Vec<FrequencyResult>,
+}
+
+/// The case of one frequency of a sweep: the sweep case with ω and the policy's window.
+pub fn frequency_case(case: &Case, omega: Real, window_scale: Real) -> Case {
+    let window = window_policy(omega, case.first_sloshing_frequency(), window_scale);
+    let mut c = case.with_omega(omega);
+    c.motion.ramp_periods = window.ramp_periods;
+    c.motion.transient_periods = window.transient_periods;
+    c.motion.periods = window.periods();
+    c
+}
+
+/// Keeps the particle state at the last θ = 0 up-crossing and the last θ maximum.
+#[derive(Default)]
+struct SurfaceCapture {
+    previous: Option<(Real, Real)>,
+    at_zero: Option<Snapshot>,
+    at_max: Option<Snapshot>,
+}
+
+/// Particles at one instant, for the free-surface pictures.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Snapshot {
+    /// Time (s).
+    pub time: Real,
+    /// Roll angle (rad).
+    pub angle: Real,
+    /// x (m), y (m), vx (m/s), vy (m/s), pressure (Pa) of each particle.
+    pub particles: Vec<[Real; 5]>,
+}
+
+impl Snapshot {
+    fn of(simulation: &Simulation) -> Self {
+        let f = &simulation.fluid;
+        Self {
+            time: simulation.time(),
+            angle: simulation.pose_at(simulation.time()).angle,
+            particles: (0..f.len())
+                .map(|k| [f.x[k], f.y[k], f.vx[k], f.vy[k], f.pressure[k]])
+                .collect(),
+        }
+    }
+
+    /// CSV text: a comment line with time and angle, a header, one row per particle.
+    pub fn to_csv(&self) -> String {
+        let mut text = format!(
+            "# t_s = {}, theta_rad = {}\nx_m,y_m,vx_m_per_s,vy_m_per_s,pressure_Pa\n",
+            self.time, self.angle
+        );
+        for p in &self.particles {
+            text.push_str(&format!(
+                "{:.6e},{:.6e},{:.5e},{:.5e},{:.5e}\n",
+                p[0], p[1], p[2], p[3], p[4]
+            ));
+        }
+        text
+    }
+
+    /// Parses `to_csv` output.
+    pub fn from_csv(text: &str) -> Option<Self> {
+        let mut lines = text.lines();
+        let first = lines.next()?.strip_prefix("# ")?;
+        let mut snapshot = Snapshot::default();
+        for part in first.split(", ") {
+            let (key, value) = part.split_once(" = ")?;
+            match key {
+                "t_s" => snapshot.time = value.parse().ok()?,
+                "theta_rad" => snapshot.angle = value.parse().ok()?,
+                _ => {}
+            }
+        }
+        lines.next()?;
+        for line in lines {
+            let v: Vec<Real> = line.split(',').filter_map(|s| s.parse().ok()).collect();
+            if v.len() != 5 {
+                return None;
+            }
+            snapshot.particles.push([v[0], v[1], v[2], v[3], v[4]]);
+        }
+        Some(snapshot)
+    }
+}
+
+impl SurfaceCapture {
+    fn observe(&mut self, simulation: &Simulation) {
+        let pose = simulation.pose_at(simulation.time());
+        if let Some((angle, rate)) = self.previous {
+            if angle < 0.0 && pose.angle >= 0.0 {
+                self.at_zero = Some(Snapshot::of(simulation));
+            }
+            if rate > 0.0 && pose.angular_velocity <= 0.0 {
+                self.at_max = Some(Snapshot::of(simulation));
+            }
+        }
+        self.previous = Some((pose.angle, pose.angular_velocity));
+    }
+}
+
+/// The observer of one frequency: time series, optional surface capture, progress.
+struct FrequencyObserver<'a> {
+    writer: RunWriter,
+    capture: Option<SurfaceCapture>,
+    omega: Real,
+    sweep: &'a dyn SweepObserver,
+}
+
+impl Observer for FrequencyObserver<'_> {
+    fn step(&mut self, sample: &Sample, simulation: &Simulation) -> std::io::Result<()> {
+        if let Some(capture) = &mut self.capture {
+            capture.observe(simulation);
+        }
+        self.writer.step(sample, simulation)
+    }
+
+    fn progress(&mut self, time: Real, _start: Real, end: Real) {
+        self.sweep.progress(self.omega, time, end);
+    }
+}
+
+/// Runs every frequency of `omegas` not yet finished in `folder` (all with `force`), in
+/// parallel; free-surface snapshots are kept for the frequencies in `surface_omegas`.
+pub fn run_sweep(
+    case: &Case,
+    omegas: &[Real],
+    window_scale: Real,
+    folder: &SweepFolder,
+    force: bool,
+    surface_omegas: &[Real],
+    observer: &dyn SweepObserver,
+) -> Result<SweepOutcome, SweepError> {
+    let mut outcome = SweepOutcome::default();
+    let mut pending = Vec::new();
+    for &omega in omegas {
+        match folder.finished(omega)? {
+            Some(result) if !force => {
+                observer.finished(&result, false);
+                outcome.skipped.push(omega);
+            }
+            _ => pending.push(omega),
+        }
+    }
+    if !pending.is_empty() {
+        // The settled state does not depend on ω: settle once, start every frequency from it.
+        let mut settled = Simulation::new(case);
+        settle(&mut settled, 0.0, &mut Silent).map_err(|e| SweepError::Run {
+            omega: pending[0],
+            error: e.into(),
+        })?;
+        let quasi_static = case
+            .tank_shape()
+            .quasi_static_amplitude(
+                case.roll_amplitude(),
+                case.tank.breadth * case.liquid.depth,
+                case.liquid.density,
+            )
+            * case.tank.width;
+        let failures = Mutex::new(Vec::new());
+        let computed = Mutex::new(Vec::new());
+        pending.par_iter().with_max_len(1).for_each(|&omega| {
+            let result = run_one(
+                case,
+                omega,
+                window_scale,
+                folder,
+                &settled,
+                quasi_static,
+                surface_omegas.iter().any(|s| (s - omega).abs() < 1e-9),
+                observer,
+            );
+            match result {
+                Ok(result) => {
+                    observer.finished(&result, true);
+                    computed.lock().expect("not poisoned").push(omega);
+                }
+                Err(error) => failures.lock().expect("not poisoned").push(error),
+            }
+        });
+        outcome.computed = computed.into_inner().expect("not poisoned");
+        outcome.computed.sort_by(|a, b| a.total_cmp(b));
+        let mut failures = failures.into_inner().expect("not poisoned");
+        if !failures.is_empty() {
+            folder.write_results_csv()?;
+            return Err(failures.remove(0));
+        }
+    }
+    outcome.results = folder.write_results_csv()?;
+    Ok(outcome)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_one(
+    case: &Case,
+    omega: Real,
+    window_scale: Real,
+    folder: &SweepFolder,
+    settled: &Simulation,
+    quasi_static: Real,
+    capture_surface: bool,
+    observer: &dyn SweepObserver,
+) -> Result<FrequencyResult, SweepError> {
+    let run_case = frequency_case(case, omega, window_scale);
+    let end = run_case.motion.periods * run_case.period();
+    observer.started(omega, end);
+    let series_path = folder.series_path(omega);
+    let partial = series_path.with_extension("csv.partial");
+    let dir = partial.parent().expect("runs folder").to_path_buf();
+    let writer = RunWriter::create_named(&dir, &partial, run_case.tank.width, 0.0, None)
+        .map_err(io_error(format!("writing {}", partial.display())))?;
+    let mut frequency_observer = FrequencyObserver {
+        writer,
+        capture: capture_surface.then(SurfaceCapture::default),
+        omega,
+        sweep: observer,
+    };
+    let started = Instant::now();
+    let run = run_settled(settled.clone(), &run_case, &mut frequency_observer)
+        .map_err(|error| SweepError::Run { omega, error })?;
+    let wall_seconds = started.elapsed().as_secs_f64();
+    frequency_observer
+        .writer
+        .finish()
+        .map_err(io_error(format!("writing {}", partial.display())))?;
+    std::fs::rename(&partial, &series_path)
+        .map_err(io_error(format!("writing {}", series_path.display())))?;
+    if let Some(capture) = frequency_observer.capture {
+        for (which, snapshot) in [("theta0", capture.at_zero), ("thetamax", capture.at_max)] {
+            if let Some(snapshot) = snapshot {
+                let path = folder.surface_path(omega, which);
+                write_atomically(&path, snapshot.to_csv().as_bytes())
+                    .map_err(io_error(format!("writing {}", path.display())))?;
+            }
+        }
+    }
+    let r = &run.response;
+    let result = FrequencyResult {
+        omega,
+        omega_ratio: omega / case.first_sloshing_frequency(),
+        amplitude_nm: run.tank_moment_amplitude(),
+        phase_lag_deg: r.phase_lag.to_degrees(),
+        in_phase_nm: r.in_phase() * run.width,
+        counteracting_nm: r.counteracting() * run.width,
+        quasi_static_amplitude_nm: quasi_static,
+        window: window_policy(omega, case.first_sloshing_frequency(), window_scale),
+        periods_analysed: r.window.periods,
+        steps: run.steps,
+        wall_seconds,
+        case_fingerprint: folder.fingerprint.clone(),
+    };
+    folder.write_result(&result)?;
+    Ok(result)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_frequencies() {
+        let omegas = paper_omegas();
+        assert_eq!(omegas.len(), 32);
+        assert_eq!(omegas[0], 0.24);
+        assert!((omegas[31] - 8.21).abs() < 1e-12);
+        // Conventions: step ≈ 0.257, the paper's "0.26".
+        assert!((omegas[1] - omegas[0] - 0.2571).abs() < 1e-4);
+    }
+
+    #[test]
+    fn window_policy_covers_whole_periods_after_the_ramp() {
+        for omega in paper_omegas() {
+            let w = window_policy(omega, 2.653, 1.0);
+            assert!(w.ramp_periods <= w.transient_periods + 1e-12);
+            assert!(w.analysed_periods >= 1.0 && w.analysed_periods.fract() == 0.0);
+            let doubled = window_policy(omega, 2.653, 2.0);
+            assert_eq!(doubled.analysed_periods, 2.0 * w.analysed_periods);
+        }
+    }
+
+    #[test]
+    fn snapshot_csv_round_trips() {
+        let s = Snapshot {
+            time: 1.25,
+            angle: -0.01,
+            particles: vec![[0.1, 0.2, 0.3, 0.4, 500.0]],
+        };
+        let back = Snapshot::from_csv(&s.to_csv()).unwrap();
+        assert_eq!(back.time, 1.25);
+        assert_eq!(back.particles.len(), 1);
+    }
+}

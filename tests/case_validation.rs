@@ -1,0 +1,166 @@
+//! Every bad case value is refused with a message naming the field and the value.
+
+use slosh::case::{Case, CaseError, DEFAULT_CASE_TOML};
+
+/// The default case with `line` (a `key = value` of the default file) replaced by `new`.
+fn with(old: &str, new: &str) -> String {
+    let line = DEFAULT_CASE_TOML
+        .lines()
+        .find(|l| l.starts_with(old))
+        .unwrap_or_else(|| panic!("no line starting with {old}"));
+    DEFAULT_CASE_TOML.replacen(line, new, 1)
+}
+
+fn error_of(text: &str) -> String {
+    match Case::from_toml(text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn assert_names(old: &str, new: &str, field: &str, value: &str) {
+    let message = error_of(&with(old, new));
+    assert!(
+        message.contains(field) && message.contains(value),
+        "`{new}` gave `{message}`: should name {field} and {value}"
+    );
+}
+
+#[test]
+fn the_default_case_is_valid_and_printable() {
+    let case = Case::from_toml(DEFAULT_CASE_TOML).unwrap();
+    assert_eq!(Case::from_toml(&case.to_toml()).unwrap(), case);
+}
+
+#[test]
+fn liquid_deeper_than_the_tank() {
+    assert_names("depth =", "depth = 0.2", "liquid.depth", "0.2");
+}
+
+#[test]
+fn negative_or_nan_values() {
+    assert_names(
+        "particle_spacing =",
+        "particle_spacing = -0.001",
+        "sph.particle_spacing",
+        "-0.001",
+    );
+    assert_names("breadth =", "breadth = nan", "tank.breadth", "NaN");
+    assert_names(
+        "sound_speed =",
+        "sound_speed = -25.0",
+        "sph.sound_speed",
+        "-25",
+    );
+    assert_names("density =", "density = 0.0", "liquid.density", "0");
+    assert_names("width =", "width = inf", "tank.width", "inf");
+    assert_names("omega =", "omega = -1.0", "motion.omega", "-1");
+    assert_names(
+        "viscosity_alpha =",
+        "viscosity_alpha = -0.1",
+        "sph.viscosity_alpha",
+        "-0.1",
+    );
+    assert_names(
+        "settling_time =",
+        "settling_time = -1.0",
+        "run.settling_time",
+        "-1",
+    );
+    assert_names("height =", "height = 0.0", "tank.height", "0");
+    assert_names(
+        "bottom_above_axis =",
+        "bottom_above_axis = nan",
+        "tank.bottom_above_axis",
+        "NaN",
+    );
+    assert_names(
+        "boundary_force_coefficient =",
+        "boundary_force_coefficient = 0.0",
+        "sph.boundary_force_coefficient",
+        "0",
+    );
+    assert_names(
+        "output_interval =",
+        "output_interval = -0.1",
+        "run.output_interval",
+        "-0.1",
+    );
+}
+
+#[test]
+fn spacing_larger_than_the_depth_allows() {
+    assert_names(
+        "particle_spacing =",
+        "particle_spacing = 0.02",
+        "sph.particle_spacing",
+        "0.02",
+    );
+}
+
+#[test]
+fn tank_that_does_not_fit_the_resolution() {
+    let text = with("breadth =", "breadth = 0.02");
+    let message = error_of(&text);
+    assert!(
+        message.contains("tank.breadth") && message.contains("0.02"),
+        "{message}"
+    );
+}
+
+#[test]
+fn boundary_spacing_wider_than_the_kernel() {
+    assert_names(
+        "boundary_spacing =",
+        "boundary_spacing = 0.01",
+        "sph.boundary_spacing",
+        "0.01",
+    );
+}
+
+#[test]
+fn model_ranges() {
+    assert_names(
+        "smoothing_ratio =",
+        "smoothing_ratio = 3.0",
+        "sph.smoothing_ratio",
+        "3",
+    );
+    assert_names(
+        "courant_factor =",
+        "courant_factor = 1.5",
+        "sph.courant_factor",
+        "1.5",
+    );
+    assert_names(
+        "roll_amplitude_deg =",
+        "roll_amplitude_deg = 60.0",
+        "motion.roll_amplitude_deg",
+        "60",
+    );
+    assert_names("heel_deg =", "heel_deg = 44.0", "motion.heel_deg", "44");
+    assert_names(
+        "ramp_periods =",
+        "ramp_periods = 5.0",
+        "motion.ramp_periods",
+        "5",
+    );
+    assert_names(
+        "transient_periods =",
+        "transient_periods = 9.5",
+        "motion.transient_periods",
+        "9.5",
+    );
+    assert_names("periods =", "periods = 0.0", "motion.periods", "0");
+}
+
+#[test]
+fn unknown_and_missing_keys() {
+    let unknown = DEFAULT_CASE_TOML.replace("[liquid]", "[liquid]\ncolour = 3");
+    let message = error_of(&unknown);
+    assert!(message.contains("colour"), "{message}");
+    let missing = with("depth =", "");
+    let message = error_of(&missing);
+    assert!(message.contains("depth"), "{message}");
+    assert!(matches!(Case::from_toml("[tank"), Err(CaseError::Parse(_))));
+}

@@ -1,0 +1,189 @@
+//! The `slosh` binary end to end: case, run, analyze, and its errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn slosh(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_slosh"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE")
+        .output()
+        .expect("slosh runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("slosh-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The printed default case with some `key = value` lines replaced.
+fn case_file(dir: &Path, replacements: &[(&str, &str)]) -> PathBuf {
+    let out = slosh(&["case"]);
+    assert!(out.status.success());
+    let mut text = String::from_utf8(out.stdout).unwrap();
+    for (key, value) in replacements {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} =")))
+            .unwrap_or_else(|| panic!("no key {key}"))
+            .to_string();
+        text = text.replacen(&line, &format!("{key} = {value}"), 1);
+    }
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn summary_value(text: &str, key: &str) -> f64 {
+    text.lines()
+        .find_map(|l| l.strip_prefix(&format!("{key} = ")))
+        .unwrap_or_else(|| panic!("no {key} in {text}"))
+        .trim()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn printed_case_is_the_valid_default() {
+    let out = slosh(&["case"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let case = slosh::case::Case::from_toml(&text).unwrap();
+    assert_eq!(case, slosh::case::Case::paper());
+}
+
+#[test]
+fn run_writes_outputs_and_analyze_agrees() {
+    let dir = scratch("run");
+    let case = case_file(
+        &dir,
+        &[
+            ("particle_spacing", "0.005"),
+            ("boundary_spacing", "0.005"),
+            ("settling_time", "0.1"),
+            ("ramp_periods", "0.5"),
+            ("transient_periods", "1.0"),
+        ],
+    );
+    let out_dir = dir.join("out");
+    let out = slosh(&[
+        "run",
+        case.to_str().unwrap(),
+        "--omega",
+        "8.0",
+        "--periods",
+        "2",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--vtk-every",
+        "0.3",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let printed = String::from_utf8(out.stdout).unwrap();
+    let summary = std::fs::read_to_string(out_dir.join("summary.toml")).unwrap();
+    assert!(printed.contains("phase_lag_deg"));
+    for file in [
+        "timeseries.csv",
+        "case.toml",
+        "vtk/fluid.pvd",
+        "vtk/fluid_00000.vtu",
+        "vtk/boundary_00000.vtu",
+    ] {
+        assert!(out_dir.join(file).exists(), "{file} missing");
+    }
+    let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
+    assert!(series.starts_with("t_s,theta_rad,"));
+    // The VTK index lists every frame: t = 0, 0.3, ..., 1.5 s within 2 periods of 0.785 s.
+    let pvd = std::fs::read_to_string(out_dir.join("vtk/fluid.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 6, "{pvd}");
+    // The measured-signal analysis of the written series gives the run's own result: the same
+    // function on the same samples, up to the 10 digits the CSV keeps.
+    let analyzed = slosh(&[
+        "analyze",
+        out_dir.join("timeseries.csv").to_str().unwrap(),
+        "--omega",
+        "8.0",
+        "--transient-periods",
+        "1",
+    ]);
+    assert!(
+        analyzed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&analyzed.stderr)
+    );
+    let analyzed = String::from_utf8(analyzed.stdout).unwrap();
+    let amplitude = summary_value(&summary, "moment_amplitude_per_width_Nm_per_m");
+    let lag = summary_value(&summary, "phase_lag_deg");
+    assert!((summary_value(&analyzed, "moment_amplitude") / amplitude - 1.0).abs() < 1e-5);
+    assert!((summary_value(&analyzed, "phase_lag_deg") - lag).abs() < 1e-2);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_case_is_refused_naming_the_field() {
+    let dir = scratch("bad");
+    let case = case_file(&dir, &[("depth", "0.5")]);
+    let out = slosh(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        dir.join("o").to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        message.contains("liquid.depth") && message.contains("0.5"),
+        "{message}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn blow_up_stops_with_a_clear_error_and_keeps_the_series() {
+    let dir = scratch("blowup");
+    // A sound speed of 4 m/s is far too soft for the walls: particles are driven into them.
+    let case = case_file(
+        &dir,
+        &[
+            ("particle_spacing", "0.005"),
+            ("boundary_spacing", "0.005"),
+            ("sound_speed", "4.0"),
+            ("settling_time", "0.05"),
+        ],
+    );
+    let out_dir = dir.join("out");
+    let out = slosh(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        message.contains("at t = ") && message.contains("particle"),
+        "{message}"
+    );
+    let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
+    assert!(series.starts_with("t_s,"));
+    let summary = std::fs::read_to_string(out_dir.join("summary.toml")).unwrap();
+    assert!(summary.contains("run failed"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn analyze_refuses_a_bad_signal() {
+    let dir = scratch("signal");
+    let path = dir.join("signal.csv");
+    std::fs::write(&path, "time,angle,moment\n0,0,1\n0.1,nope,2\n").unwrap();
+    let out = slosh(&["analyze", path.to_str().unwrap(), "--omega", "2"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("line 3"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
