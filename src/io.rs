@@ -44,7 +44,13 @@ impl RunWriter {
         interval: Real,
         vtk_interval: Option<Real>,
     ) -> std::io::Result<Self> {
-        Self::create_named(dir, &dir.join("timeseries.csv"), width, interval, vtk_interval)
+        Self::create_named(
+            dir,
+            &dir.join("timeseries.csv"),
+            width,
+            interval,
+            vtk_interval,
+        )
     }
 
     /// As `create`, with the time series at `series_path`.
@@ -362,11 +368,13 @@ pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String>
                 signal.moments.push(values[2]);
             }
             _ if !header_seen && signal.times.is_empty() => header_seen = true,
-            _ => return Err(format!(
+            _ => {
+                return Err(format!(
                 "line {}: expected numbers in columns {:?} (time, angle, moment), found `{line}`",
                 number + 1,
                 columns.map(|c| c + 1)
-            )),
+            ))
+            }
         }
     }
     if signal.times.len() < 2 {

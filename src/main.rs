@@ -292,9 +292,15 @@ fn parse_range(text: &str) -> Result<Vec<Real>> {
     if parts.len() != 3 {
         bail!("--range must be FROM:TO:COUNT, got `{text}`");
     }
-    let from: Real = parts[0].parse().with_context(|| format!("--range FROM `{}`", parts[0]))?;
-    let to: Real = parts[1].parse().with_context(|| format!("--range TO `{}`", parts[1]))?;
-    let count: usize = parts[2].parse().with_context(|| format!("--range COUNT `{}`", parts[2]))?;
+    let from: Real = parts[0]
+        .parse()
+        .with_context(|| format!("--range FROM `{}`", parts[0]))?;
+    let to: Real = parts[1]
+        .parse()
+        .with_context(|| format!("--range TO `{}`", parts[1]))?;
+    let count: usize = parts[2]
+        .parse()
+        .with_context(|| format!("--range COUNT `{}`", parts[2]))?;
     if count == 0 {
         bail!("--range COUNT must be at least 1");
     }
@@ -316,7 +322,10 @@ impl slosh::sweep::SweepObserver for SweepBars {
                 .expect("valid template"),
         );
         bar.set_prefix(format!("{omega:.3}"));
-        self.running.lock().expect("not poisoned").push((omega, bar));
+        self.running
+            .lock()
+            .expect("not poisoned")
+            .push((omega, bar));
     }
 
     fn progress(&self, omega: Real, time: Real, end: Real) {
@@ -395,8 +404,10 @@ fn sweep(
     let multi = indicatif::MultiProgress::new();
     let overall = multi.add(ProgressBar::new(omegas.len() as u64));
     overall.set_style(
-        ProgressStyle::with_template("sweep {bar:40} {pos}/{len} frequencies [{elapsed_precise}, eta {eta}]")
-            .expect("valid template"),
+        ProgressStyle::with_template(
+            "sweep {bar:40} {pos}/{len} frequencies [{elapsed_precise}, eta {eta}]",
+        )
+        .expect("valid template"),
     );
     let bars = SweepBars {
         multi,
@@ -404,7 +415,15 @@ fn sweep(
         running: std::sync::Mutex::new(Vec::new()),
     };
     let started = Instant::now();
-    let outcome = slosh::sweep::run_sweep(&case, &omegas, window_scale, &folder, force, &surface, &bars);
+    let outcome = slosh::sweep::run_sweep(
+        &case,
+        &omegas,
+        window_scale,
+        &folder,
+        force,
+        &surface,
+        &bars,
+    );
     bars.overall.finish_and_clear();
     let outcome = outcome?;
     println!(
@@ -445,7 +464,9 @@ fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
                 let snapshot = slosh::sweep::Snapshot::from_csv(&text)
                     .with_context(|| format!("reading {}", path.display()))?;
                 let stem = figures.join(format!("surface_omega_{:.4}_{which}", r.omega));
-                files.extend(slosh::report::draw_surface_figure(&stem, &case, &snapshot, r.omega)?);
+                files.extend(slosh::report::draw_surface_figure(
+                    &stem, &case, &snapshot, r.omega,
+                )?);
             }
         }
     }

@@ -181,14 +181,13 @@ impl Chart<'_> {
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], GREEN.stroke_width(2)));
         }
         chart
-            .draw_series(LineSeries::new(self.sph.iter().cloned(), BLUE.stroke_width(1)))
+            .draw_series(LineSeries::new(
+                self.sph.iter().cloned(),
+                BLUE.stroke_width(1),
+            ))
             .map_err(|e| e.to_string())?;
         chart
-            .draw_series(
-                self.sph
-                    .iter()
-                    .map(|p| Circle::new(*p, 4, BLUE.filled())),
-            )
+            .draw_series(self.sph.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))
             .map_err(|e| e.to_string())?
             .label("SPH (slosh)")
             .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.filled()));
@@ -227,7 +226,9 @@ fn sloshing_marks(case: &Case) -> Vec<(String, Real)> {
 }
 
 fn chart_files(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, ReportError> {
-    both_formats(stem, SIZE, &|area, _| chart.draw(area), &|area| chart.draw(area))
+    both_formats(stem, SIZE, &|area, _| chart.draw(area), &|area| {
+        chart.draw(area)
+    })
 }
 
 /// Draws the amplitude, phase-lag and phase-diagram figures into `dir`; returns the files.
@@ -301,7 +302,11 @@ pub fn draw_response_figures(
 /// Colour of a value in [0, 1] on a blue-to-red scale.
 fn colour(value: Real) -> RGBColor {
     let v = value.clamp(0.0, 1.0);
-    RGBColor((255.0 * v) as u8, (80.0 + 100.0 * (1.0 - (2.0 * v - 1.0).abs())) as u8, (255.0 * (1.0 - v)) as u8)
+    RGBColor(
+        (255.0 * v) as u8,
+        (80.0 + 100.0 * (1.0 - (2.0 * v - 1.0).abs())) as u8,
+        (255.0 * (1.0 - v)) as u8,
+    )
 }
 
 fn draw_surface<DB: DrawingBackend>(
@@ -346,11 +351,7 @@ where
     chart
         .draw_series(LineSeries::new(outline, BLACK.stroke_width(2)))
         .map_err(|e| e.to_string())?;
-    let p_max = snapshot
-        .particles
-        .iter()
-        .map(|p| p[4])
-        .fold(1.0, Real::max);
+    let p_max = snapshot.particles.iter().map(|p| p[4]).fold(1.0, Real::max);
     chart
         .draw_series(
             snapshot

@@ -202,7 +202,9 @@ impl SweepFolder {
 
     /// Path of a frequency's time series.
     pub fn series_path(&self, omega: Real) -> PathBuf {
-        self.dir.join("runs").join(format!("{}_timeseries.csv", stem(omega)))
+        self.dir
+            .join("runs")
+            .join(format!("{}_timeseries.csv", stem(omega)))
     }
 
     /// Path of a frequency's free-surface snapshot at `which` ("theta0" or "thetamax").
@@ -460,14 +462,11 @@ pub fn run_sweep(
             omega: pending[0],
             error: e.into(),
         })?;
-        let quasi_static = case
-            .tank_shape()
-            .quasi_static_amplitude(
-                case.roll_amplitude(),
-                case.tank.breadth * case.liquid.depth,
-                case.liquid.density,
-            )
-            * case.tank.width;
+        let quasi_static = case.tank_shape().quasi_static_amplitude(
+            case.roll_amplitude(),
+            case.tank.breadth * case.liquid.depth,
+            case.liquid.density,
+        ) * case.tank.width;
         let failures = Mutex::new(Vec::new());
         let computed = Mutex::new(Vec::new());
         pending.par_iter().with_max_len(1).for_each(|&omega| {

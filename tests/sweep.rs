@@ -1,0 +1,194 @@
+//! `slosh sweep` and `slosh report` at a coarse resolution: response shape, the quasi-static
+//! limit, resume, refusal of another case, and the figures.
+
+mod common;
+
+use slosh::case::Case;
+use slosh::geometry::TankShape;
+use slosh::solver::Simulation;
+use slosh::sweep::{run_sweep, QuietSweep, SweepError, SweepFolder};
+use slosh::Real;
+use std::path::PathBuf;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("slosh-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A small tank (B = 0.2 m, ω_1 = 8.2 rad/s) for the bookkeeping tests: 240 particles.
+fn small_case() -> Case {
+    let mut case = common::coarse_case();
+    case.tank.breadth = 0.2;
+    case.run.settling_time = 0.3;
+    case.validate().unwrap();
+    case
+}
+
+#[test]
+fn response_peaks_at_resonance_and_lags_more_above_it() {
+    let case = common::coarse_case();
+    let omega_1 = case.first_sloshing_frequency();
+    let omegas = [0.5 * omega_1, omega_1, 2.0 * omega_1];
+    let dir = scratch("shape");
+    let folder = SweepFolder::open(&dir, &case).unwrap();
+    let outcome = run_sweep(&case, &omegas, 1.0, &folder, false, &[], &QuietSweep).unwrap();
+    let r = &outcome.results;
+    assert_eq!(r.len(), 3);
+    assert!(
+        r[1].amplitude_nm > r[0].amplitude_nm && r[1].amplitude_nm > r[2].amplitude_nm,
+        "amplitudes {:?}",
+        r.iter().map(|x| x.amplitude_nm).collect::<Vec<_>>()
+    );
+    assert!(
+        r[0].phase_lag_deg < 45.0,
+        "lag at ω_1/2: {}",
+        r[0].phase_lag_deg
+    );
+    assert!(
+        r[2].phase_lag_deg > 90.0,
+        "lag at 2ω_1: {}",
+        r[2].phase_lag_deg
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn slow_roll_gives_the_quasi_static_moment() {
+    let case = common::coarse_case();
+    let omega = 0.1 * case.first_sloshing_frequency();
+    let dir = scratch("quasi");
+    let folder = SweepFolder::open(&dir, &case).unwrap();
+    let outcome = run_sweep(&case, &[omega], 1.0, &folder, false, &[], &QuietSweep).unwrap();
+    let result = &outcome.results[0];
+    // The quasi-static first harmonic of the tank the model solves: the walls hold the liquid
+    // δ off every side (see the heeled-tank test); the nominal tank's is in the results file.
+    let gap = Simulation::wall_standoff(&case) - 0.5 * case.sph.particle_spacing;
+    let effective = TankShape {
+        breadth: case.tank.breadth - 2.0 * gap,
+        height: case.tank.height - 2.0 * gap,
+        bottom_above_axis: case.tank.bottom_above_axis + gap,
+    };
+    let expected = effective.quasi_static_amplitude(
+        case.roll_amplitude(),
+        case.tank.breadth * case.liquid.depth,
+        case.liquid.density,
+    ) * case.tank.width;
+    // 5% and 5°: the bounds; at 0.1 ω_1 the dynamic part of the moment is about
+    // (0.1)² = 1% of the static one.
+    assert!(
+        (result.amplitude_nm / expected - 1.0).abs() < 0.05,
+        "amplitude {} vs quasi-static {expected} (nominal tank {})",
+        result.amplitude_nm,
+        result.quasi_static_amplitude_nm
+    );
+    assert!(
+        result.phase_lag_deg.abs() < 5.0,
+        "lag {}",
+        result.phase_lag_deg
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The physics columns of a result (wall time differs between runs).
+fn physics(r: &slosh::sweep::FrequencyResult) -> (Real, Real, Real, u64, usize) {
+    (
+        r.omega,
+        r.amplitude_nm,
+        r.phase_lag_deg,
+        r.steps,
+        r.periods_analysed,
+    )
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_with_the_same_results() {
+    let case = small_case();
+    let omegas = [10.0, 16.0];
+    let whole = scratch("whole");
+    let folder = SweepFolder::open(&whole, &case).unwrap();
+    let uninterrupted = run_sweep(&case, &omegas, 1.0, &folder, false, &[], &QuietSweep).unwrap();
+    // A sweep stopped after its first frequency left only that one's files.
+    let resumed_dir = scratch("resumed");
+    let folder = SweepFolder::open(&resumed_dir, &case).unwrap();
+    run_sweep(&case, &omegas[..1], 1.0, &folder, false, &[], &QuietSweep).unwrap();
+    let resumed = run_sweep(&case, &omegas, 1.0, &folder, false, &[], &QuietSweep).unwrap();
+    assert_eq!(resumed.skipped, vec![10.0]);
+    assert_eq!(resumed.computed, vec![16.0]);
+    let a: Vec<_> = uninterrupted.results.iter().map(physics).collect();
+    let b: Vec<_> = resumed.results.iter().map(physics).collect();
+    assert_eq!(a, b);
+    // --force recomputes; a changed case in the same folder is refused, naming the folder.
+    let forced = run_sweep(&case, &omegas[..1], 1.0, &folder, true, &[], &QuietSweep).unwrap();
+    assert_eq!(forced.computed, vec![10.0]);
+    let mut other = case.clone();
+    other.liquid.depth = 0.025;
+    match SweepFolder::open(&resumed_dir, &other) {
+        Err(e @ SweepError::OtherCase { .. }) => {
+            assert!(e.to_string().contains(&resumed_dir.display().to_string()))
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&resumed_dir);
+}
+
+#[test]
+fn report_rebuilds_every_figure() {
+    let case = small_case();
+    let dir = scratch("report");
+    std::fs::create_dir_all(&dir).unwrap();
+    let case_path = dir.join("input.toml");
+    std::fs::write(&case_path, case.to_toml()).unwrap();
+    let reference = dir.join("reference.input.csv");
+    std::fs::write(&reference, "omega,amplitude,phase\n12,0.5,40\n14,0.4,60\n").unwrap();
+    let out = dir.join("out");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
+        .args(["sweep", case_path.to_str().unwrap(), "--omegas", "12,14,16"])
+        .args(["--surface-omegas", "14", "--out", out.to_str().unwrap()])
+        .args(["--reference", reference.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let figures = out.join("figures");
+    std::fs::remove_dir_all(&figures).unwrap();
+    let report = std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
+        .args(["report", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        report.status.success(),
+        "{}",
+        String::from_utf8_lossy(&report.stderr)
+    );
+    for name in [
+        "amplitude",
+        "phase_lag",
+        "phase_diagram",
+        "surface_omega_14.0000_theta0",
+        "surface_omega_14.0000_thetamax",
+    ] {
+        let png = std::fs::read(figures.join(format!("{name}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png is not a PNG");
+        let svg = std::fs::read_to_string(figures.join(format!("{name}.svg"))).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}.svg"
+        );
+    }
+    // Three SPH points (plus one legend marker) and two reference triangles (plus one).
+    let amplitude = std::fs::read_to_string(figures.join("amplitude.svg")).unwrap();
+    assert_eq!(amplitude.matches("<circle").count(), 3 + 1, "SPH points");
+    assert_eq!(
+        amplitude.matches("<polygon").count(),
+        2 + 1,
+        "reference points"
+    );
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(results.lines().count(), 1 + 3);
+    let _ = std::fs::remove_dir_all(&dir);
+}
