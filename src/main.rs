@@ -81,6 +81,35 @@ enum Command {
         #[arg(long)]
         reference: Option<PathBuf>,
     },
+    /// Speed benchmark: the default case rolled at ω_1 for a fixed simulated time at several
+    /// resolutions and thread counts, one table row per configuration.
+    Bench {
+        /// Approximate fluid particle counts (the paper's is 2519).
+        #[arg(long, value_delimiter = ',', default_value = "2519,40000")]
+        particles: Vec<usize>,
+        /// Thread counts to run each resolution with.
+        #[arg(long = "threads-list", value_delimiter = ',', default_value = "1,2")]
+        threads_list: Vec<usize>,
+        /// Simulated seconds of roll timed per configuration.
+        #[arg(long, default_value_t = 0.2)]
+        sim_time: Real,
+        /// Untimed warm-up steps before each configuration.
+        #[arg(long, default_value_t = 20)]
+        warmup_steps: u64,
+        /// Also write the table as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+    /// One benchmark configuration in this process (used by `bench` to measure peak memory).
+    #[command(hide = true)]
+    BenchOne {
+        #[arg(long)]
+        particles: usize,
+        #[arg(long)]
+        sim_time: Real,
+        #[arg(long)]
+        warmup_steps: u64,
+    },
     /// Print the embedded default case (the paper's) as a TOML file to start from.
     Case,
     /// First harmonic of a measured signal (CSV: time s, angle, moment), the angle's own first
@@ -146,6 +175,24 @@ fn main() -> Result<()> {
             window_scale,
         ),
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
+        Command::Bench {
+            particles,
+            threads_list,
+            sim_time,
+            warmup_steps,
+            csv,
+        } => bench(&particles, &threads_list, sim_time, warmup_steps, csv.as_deref()),
+        Command::BenchOne {
+            particles,
+            sim_time,
+            warmup_steps,
+        } => {
+            let case = slosh::bench::case_for(&Case::paper(), particles, sim_time);
+            slosh::bench::validate(&case)?;
+            let row = slosh::bench::bench_one(&case, warmup_steps)?;
+            println!("{}", row.to_csv());
+            Ok(())
+        }
         Command::Case => {
             print!("{DEFAULT_CASE_TOML}");
             Ok(())
@@ -473,6 +520,75 @@ fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
     println!("results: {}", dir.join("results.csv").display());
     for file in files {
         println!("figure: {}", file.display());
+    }
+    Ok(())
+}
+
+/// Runs each configuration in a child process (so that peak memory is its own) and prints the
+/// table.
+fn bench(
+    particles: &[usize],
+    threads: &[usize],
+    sim_time: Real,
+    warmup_steps: u64,
+    csv: Option<&Path>,
+) -> Result<()> {
+    if !(sim_time.is_finite() && sim_time > 0.0) {
+        bail!("--sim-time must be a positive number of seconds, got {sim_time}");
+    }
+    if let Some(bad) = particles.iter().find(|&&n| n < 100) {
+        bail!("--particles must be at least 100 each, got {bad}");
+    }
+    if threads.contains(&0) {
+        bail!("--threads-list entries must be at least 1");
+    }
+    for &n in particles {
+        slosh::bench::validate(&slosh::bench::case_for(&Case::paper(), n, sim_time))
+            .with_context(|| format!("--particles {n}"))?;
+    }
+    let exe = std::env::current_exe().context("locating the slosh binary")?;
+    println!(
+        "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10}",
+        "fluid", "boundary", "threads", "steps", "mean dt s", "wall s", "wall/sim s", "particle-st/s", "peak MiB"
+    );
+    let mut rows = vec![slosh::bench::BenchRow::CSV_HEADER.to_string()];
+    for &n in particles {
+        for &t in threads {
+            let output = std::process::Command::new(&exe)
+                .args(["--threads", &t.to_string(), "bench-one"])
+                .args(["--particles", &n.to_string(), "--sim-time", &sim_time.to_string()])
+                .args(["--warmup-steps", &warmup_steps.to_string()])
+                .output()
+                .context("running a benchmark configuration")?;
+            if !output.status.success() {
+                bail!(
+                    "benchmark at {n} particles, {t} threads failed: {}",
+                    String::from_utf8_lossy(&output.stderr)
+                );
+            }
+            let line = String::from_utf8_lossy(&output.stdout).trim().to_string();
+            let row = slosh::bench::BenchRow::from_csv(&line)
+                .with_context(|| format!("unreadable benchmark row `{line}`"))?;
+            println!(
+                "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10}",
+                row.fluid_particles,
+                row.boundary_particles,
+                row.threads,
+                row.steps,
+                row.mean_dt,
+                row.wall_seconds,
+                row.wall_per_simulated_second(),
+                row.particle_steps_per_second(),
+                row.peak_memory_bytes
+                    .map(|b| format!("{:.1}", b as Real / 1048576.0))
+                    .unwrap_or_else(|| "n/a".into())
+            );
+            rows.push(line);
+        }
+    }
+    if let Some(path) = csv {
+        std::fs::write(path, rows.join("\n") + "\n")
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
 }

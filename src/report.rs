@@ -325,9 +325,11 @@ where
     };
     let corners = case.tank_shape().corners_in(&pose);
     let (x0, x1) = range_of(corners.iter().map(|c| c[0]));
-    let (y0, _) = range_of(corners.iter().map(|c| c[1]));
-    // Show the lower part of the tank where the liquid is, at equal scales.
-    let y1 = y0 + (x1 - x0) * 0.4;
+    let (y0, y_top) = range_of(corners.iter().map(|c| c[1]));
+    // Equal scales on both axes: the plotting area is about (width − 80) × (height − 90) pixels.
+    let (width, height) = area.dim_in_pixel();
+    let aspect = (height as Real - 90.0) / (width as Real - 80.0);
+    let y1 = (y0 + (x1 - x0) * aspect).min(y_top.max(y0 + 1e-6));
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FONT, 20))
         .margin(10)
@@ -378,6 +380,13 @@ where
     Ok(())
 }
 
+/// Top of the pressure colour scale: twice the still-water bottom pressure 2ρ0 g h, so pictures
+/// of different frequencies share one scale and the (noisy) weakly compressible pressure of a
+/// few particles does not wash out the rest.
+fn pressure_scale(case: &Case) -> Real {
+    2.0 * case.liquid.density * crate::GRAVITY * case.liquid.depth
+}
+
 /// Free-surface picture of one snapshot (particles coloured by pressure, velocity vectors, the
 /// tank outline in its rolled position), as `stem`.png and .svg.
 pub fn draw_surface_figure(
@@ -387,11 +396,14 @@ pub fn draw_surface_figure(
     omega: Real,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let title = format!(
-        "ω = {omega:.2} rad/s, θ = {:.1}°, t = {:.2} s (colour: pressure, arrows: velocity)",
+        "ω = {omega:.2} rad/s, θ = {:.1}°, t = {:.2} s; pressure blue 0 to red {:.0} Pa; arrows: velocity",
         snapshot.angle.to_degrees(),
-        snapshot.time
+        snapshot.time,
+        pressure_scale(case)
     );
-    let size = (1100, 500);
+    // Wide enough for the tank's aspect, at most 1400 × 700 pixels.
+    let tank_aspect = (case.tank.height / case.tank.breadth).clamp(0.2, 1.0);
+    let size = (1400, (1400.0 * tank_aspect + 120.0).min(700.0) as u32);
     both_formats(
         stem,
         size,

@@ -121,13 +121,34 @@ pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, R
     run_settled(simulation, case, observer)
 }
 
-/// Runs the motion of `case` from an already settled simulation (the settled state does not
-/// depend on the roll frequency, so a sweep settles once). Gives exactly what `run_case` gives.
-pub fn run_settled(
+/// The time loop of the motion phase: every sample, and how many steps it took.
+#[derive(Debug, Clone, Default)]
+pub struct Motion {
+    /// Sample times (s), every step and the closing state.
+    pub times: Vec<Real>,
+    /// Roll angles (rad).
+    pub angles: Vec<Real>,
+    /// Moments per unit width (N·m/m).
+    pub moments: Vec<Real>,
+    /// Steps taken.
+    pub steps: u64,
+    /// Steps of the settling before it.
+    pub settling_steps: u64,
+    /// Largest particle speed at the start of the motion (m/s).
+    pub settling_residual_speed: Real,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Boundary particles.
+    pub boundary_particles: usize,
+}
+
+/// Runs `case.motion.periods` periods of the case's roll from a settled simulation (the
+/// settled state does not depend on the roll frequency, so a sweep settles once).
+pub fn run_motion(
     mut simulation: Simulation,
     case: &Case,
     observer: &mut dyn Observer,
-) -> Result<RunResult, RunError> {
+) -> Result<Motion, RunError> {
     simulation.set_motion(crate::motion::HarmonicRoll::of_case(case));
     let end = case.motion.periods * case.period();
     let settling_steps = simulation.steps();
@@ -164,7 +185,36 @@ pub fn run_settled(
     angles.push(pose.angle);
     moments.push(loads.moment);
     observer.step(&last, &simulation)?;
-    let steps = simulation.steps() - settling_steps;
+    Ok(Motion {
+        times,
+        angles,
+        moments,
+        steps: simulation.steps() - settling_steps,
+        settling_steps,
+        settling_residual_speed,
+        fluid_particles: simulation.fluid.len(),
+        boundary_particles: simulation.boundary.len(),
+    })
+}
+
+/// Runs the motion of `case` from an already settled simulation and analyses it. Gives exactly
+/// what `run_case` gives.
+pub fn run_settled(
+    simulation: Simulation,
+    case: &Case,
+    observer: &mut dyn Observer,
+) -> Result<RunResult, RunError> {
+    let end = case.motion.periods * case.period();
+    let Motion {
+        times,
+        angles,
+        moments,
+        steps,
+        settling_steps,
+        settling_residual_speed,
+        fluid_particles,
+        boundary_particles,
+    } = run_motion(simulation, case, observer)?;
     let window = whole_period_window(
         0.0,
         *times.last().unwrap_or(&0.0),
@@ -180,8 +230,8 @@ pub fn run_settled(
         settling_residual_speed,
         steps,
         mean_dt: end / steps.max(1) as Real,
-        fluid_particles: simulation.fluid.len(),
-        boundary_particles: simulation.boundary.len(),
+        fluid_particles,
+        boundary_particles,
         times,
         angles,
         moments,

@@ -411,6 +411,11 @@ impl Simulation {
         self.motion.pose(t)
     }
 
+    /// Ends settling now: the clock jumps to t = 0, where the motion starts (benchmarks).
+    pub fn skip_to_motion(&mut self) {
+        self.time = self.time.max(0.0);
+    }
+
     /// Replaces the motion (e.g. to hold the tank at a fixed tilt or stop it).
     pub fn set_motion(&mut self, motion: HarmonicRoll) {
         self.motion = motion;

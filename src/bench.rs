@@ -1,0 +1,139 @@
+//! The speed benchmark behind `slosh bench`: the default case rolled at ω_1 for a fixed
+//! simulated time at a chosen resolution, through the same code path as `slosh run`.
+
+use crate::case::Case;
+use crate::run::{run_motion, RunError, Silent};
+use crate::solver::Simulation;
+use crate::Real;
+use std::time::Instant;
+
+/// One row of the benchmark table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchRow {
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Boundary particles.
+    pub boundary_particles: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Time steps timed.
+    pub steps: u64,
+    /// Mean time step (s).
+    pub mean_dt: Real,
+    /// Wall-clock seconds of the timed part.
+    pub wall_seconds: Real,
+    /// Peak resident memory of the process (bytes), if the system reports it.
+    pub peak_memory_bytes: Option<u64>,
+}
+
+impl BenchRow {
+    /// Wall seconds per simulated second.
+    pub fn wall_per_simulated_second(&self) -> Real {
+        self.wall_seconds / (self.steps as Real * self.mean_dt)
+    }
+
+    /// Fluid particle-steps per wall second.
+    pub fn particle_steps_per_second(&self) -> Real {
+        self.fluid_particles as Real * self.steps as Real / self.wall_seconds
+    }
+
+    /// CSV header matching `to_csv`.
+    pub const CSV_HEADER: &'static str = "fluid_particles,boundary_particles,threads,steps,mean_dt_s,wall_s,wall_s_per_sim_s,particle_steps_per_s,peak_memory_MiB";
+
+    /// The row as CSV.
+    pub fn to_csv(&self) -> String {
+        format!(
+            "{},{},{},{},{:.4e},{:.3},{:.3},{:.4e},{}",
+            self.fluid_particles,
+            self.boundary_particles,
+            self.threads,
+            self.steps,
+            self.mean_dt,
+            self.wall_seconds,
+            self.wall_per_simulated_second(),
+            self.particle_steps_per_second(),
+            self.peak_memory_bytes
+                .map(|b| format!("{:.1}", b as Real / 1048576.0))
+                .unwrap_or_default()
+        )
+    }
+
+    /// Parses `to_csv`.
+    pub fn from_csv(line: &str) -> Option<Self> {
+        let f: Vec<&str> = line.trim().split(',').collect();
+        if f.len() != 9 {
+            return None;
+        }
+        Some(Self {
+            fluid_particles: f[0].parse().ok()?,
+            boundary_particles: f[1].parse().ok()?,
+            threads: f[2].parse().ok()?,
+            steps: f[3].parse().ok()?,
+            mean_dt: f[4].parse().ok()?,
+            wall_seconds: f[5].parse().ok()?,
+            peak_memory_bytes: f[8]
+                .parse::<Real>()
+                .ok()
+                .map(|m| (m * 1048576.0) as u64),
+        })
+    }
+}
+
+/// The case at about `fluid_particles` fluid particles: dp and the boundary spacing scaled
+/// together from the case's, the roll at ω_1, and `simulated_time` seconds of motion.
+pub fn case_for(base: &Case, fluid_particles: usize, simulated_time: Real) -> Case {
+    let mut case = base.clone();
+    let area = case.tank.breadth * case.liquid.depth;
+    let dp = (area / fluid_particles.max(1) as Real).sqrt();
+    let ratio = dp / case.sph.particle_spacing;
+    case.sph.particle_spacing = dp;
+    case.sph.boundary_spacing *= ratio;
+    case.motion.omega = case.first_sloshing_frequency();
+    case.motion.periods = simulated_time / case.period();
+    case.motion.ramp_periods = 0.0;
+    case.motion.transient_periods = 0.0;
+    case
+}
+
+/// Checks every field of a benchmark case but the window (which may be shorter than a period:
+/// the benchmark does not analyse).
+pub fn validate(case: &Case) -> Result<(), crate::case::CaseError> {
+    let mut check = case.clone();
+    check.motion.periods = 2.0;
+    check.validate()
+}
+
+/// Peak resident memory of this process (VmHWM of /proc/self/status), where available.
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// Runs one benchmark configuration in the current thread pool: `warmup_steps` untimed steps
+/// of settling, then the timed roll through `run_motion`, the time loop of `slosh run`.
+pub fn bench_one(case: &Case, warmup_steps: u64) -> Result<BenchRow, RunError> {
+    let mut simulation = Simulation::new(case);
+    for _ in 0..warmup_steps {
+        if simulation.time() >= 0.0 {
+            break;
+        }
+        simulation.step(-simulation.time())?;
+    }
+    let mut settled = simulation;
+    // Skip what remains of settling: the timed part is the forced motion.
+    settled.skip_to_motion();
+    let started = Instant::now();
+    let motion = run_motion(settled, case, &mut Silent)?;
+    let wall_seconds = started.elapsed().as_secs_f64();
+    Ok(BenchRow {
+        fluid_particles: motion.fluid_particles,
+        boundary_particles: motion.boundary_particles,
+        threads: rayon::current_num_threads(),
+        steps: motion.steps,
+        mean_dt: case.motion.periods * case.period() / motion.steps.max(1) as Real,
+        wall_seconds,
+        peak_memory_bytes: peak_memory_bytes(),
+    })
+}
