@@ -71,10 +71,7 @@ impl BenchRow {
             steps: f[3].parse().ok()?,
             mean_dt: f[4].parse().ok()?,
             wall_seconds: f[5].parse().ok()?,
-            peak_memory_bytes: f[8]
-                .parse::<Real>()
-                .ok()
-                .map(|m| (m * 1048576.0) as u64),
+            peak_memory_bytes: f[8].parse::<Real>().ok().map(|m| (m * 1048576.0) as u64),
         })
     }
 }

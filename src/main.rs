@@ -181,7 +181,13 @@ fn main() -> Result<()> {
             sim_time,
             warmup_steps,
             csv,
-        } => bench(&particles, &threads_list, sim_time, warmup_steps, csv.as_deref()),
+        } => bench(
+            &particles,
+            &threads_list,
+            sim_time,
+            warmup_steps,
+            csv.as_deref(),
+        ),
         Command::BenchOne {
             particles,
             sim_time,
@@ -549,14 +555,27 @@ fn bench(
     let exe = std::env::current_exe().context("locating the slosh binary")?;
     println!(
         "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10}",
-        "fluid", "boundary", "threads", "steps", "mean dt s", "wall s", "wall/sim s", "particle-st/s", "peak MiB"
+        "fluid",
+        "boundary",
+        "threads",
+        "steps",
+        "mean dt s",
+        "wall s",
+        "wall/sim s",
+        "particle-st/s",
+        "peak MiB"
     );
     let mut rows = vec![slosh::bench::BenchRow::CSV_HEADER.to_string()];
     for &n in particles {
         for &t in threads {
             let output = std::process::Command::new(&exe)
                 .args(["--threads", &t.to_string(), "bench-one"])
-                .args(["--particles", &n.to_string(), "--sim-time", &sim_time.to_string()])
+                .args([
+                    "--particles",
+                    &n.to_string(),
+                    "--sim-time",
+                    &sim_time.to_string(),
+                ])
                 .args(["--warmup-steps", &warmup_steps.to_string()])
                 .output()
                 .context("running a benchmark configuration")?;

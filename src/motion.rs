@@ -39,12 +39,6 @@ impl Pose {
         let (sin, cos) = self.angle.sin_cos();
         Rotation { sin, cos }
     }
-
-    /// Earth components of a direction given in tank components.
-    #[inline]
-    pub fn rotate(&self, direction: [Real; 2]) -> [Real; 2] {
-        self.to_earth(direction)
-    }
 }
 
 /// Rotation by a fixed angle, sin and cos precomputed.

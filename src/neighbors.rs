@@ -149,6 +149,19 @@ mod tests {
                 .collect();
             assert_eq!(found, brute, "particle {i}");
         }
+        // The Verlet list holds exactly the pairs within range, each particle without itself.
+        let mut verlet = NeighborList::default();
+        verlet.build(&x, &y, &list, &x, &y, range, true);
+        for i in (0..n).step_by(7) {
+            let mut found: Vec<usize> = verlet.of(i).iter().map(|&j| j as usize).collect();
+            found.sort();
+            let brute: Vec<usize> = (0..n)
+                .filter(|&k| {
+                    k != i && (x[k] - x[i]).powi(2) + (y[k] - y[i]).powi(2) < range * range
+                })
+                .collect();
+            assert_eq!(found, brute, "Verlet list of particle {i}");
+        }
         // The order is a permutation.
         let mut order = list.sorted_order().to_vec();
         order.sort();

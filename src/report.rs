@@ -66,33 +66,36 @@ fn register_font() {
     });
 }
 
-/// Draws one figure into a PNG and an SVG with the same `draw` function.
+/// Something drawn the same way on any backend.
+trait Figure {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Draws one figure into `stem`.png and `stem`.svg.
 fn both_formats(
     stem: &Path,
     size: (u32, u32),
-    draw: &dyn Fn(&DrawingArea<SVGBackend, Shift>, bool) -> Result<(), String>,
-    draw_png: &dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
+    figure: &impl Figure,
 ) -> Result<Vec<PathBuf>, ReportError> {
     register_font();
     // Appended, not `with_extension`: stems hold frequencies like `omega_4.3400`.
     let svg = PathBuf::from(format!("{}.svg", stem.display()));
     let png = PathBuf::from(format!("{}.png", stem.display()));
-    let fail = |path: &Path| {
-        let path = path.display().to_string();
-        move |message: String| ReportError {
-            path: path.clone(),
-            message,
-        }
+    let fail = |path: &Path, message: String| ReportError {
+        path: path.display().to_string(),
+        message,
     };
     {
         let area = SVGBackend::new(&svg, size).into_drawing_area();
-        draw(&area, true).map_err(fail(&svg))?;
-        area.present().map_err(|e| fail(&svg)(e.to_string()))?;
+        figure.draw(&area).map_err(|m| fail(&svg, m))?;
+        area.present().map_err(|e| fail(&svg, e.to_string()))?;
     }
     {
         let area = BitMapBackend::new(&png, size).into_drawing_area();
-        draw_png(&area).map_err(fail(&png))?;
-        area.present().map_err(|e| fail(&png)(e.to_string()))?;
+        figure.draw(&area).map_err(|m| fail(&png, m))?;
+        area.present().map_err(|e| fail(&png, e.to_string()))?;
     }
     Ok(vec![png, svg])
 }
@@ -122,7 +125,7 @@ fn range_of(values: impl Iterator<Item = Real>) -> (Real, Real) {
     (low - pad, high + pad)
 }
 
-impl Chart<'_> {
+impl Figure for Chart<'_> {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
     where
         DB::ErrorType: 'static,
@@ -226,9 +229,7 @@ fn sloshing_marks(case: &Case) -> Vec<(String, Real)> {
 }
 
 fn chart_files(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, ReportError> {
-    both_formats(stem, SIZE, &|area, _| chart.draw(area), &|area| {
-        chart.draw(area)
-    })
+    both_formats(stem, SIZE, chart)
 }
 
 /// Draws the amplitude, phase-lag and phase-diagram figures into `dir`; returns the files.
@@ -307,6 +308,22 @@ fn colour(value: Real) -> RGBColor {
         (80.0 + 100.0 * (1.0 - (2.0 * v - 1.0).abs())) as u8,
         (255.0 * (1.0 - v)) as u8,
     )
+}
+
+/// A free-surface picture.
+struct Surface<'a> {
+    case: &'a Case,
+    snapshot: &'a Snapshot,
+    title: String,
+}
+
+impl Figure for Surface<'_> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_surface(area, self.case, self.snapshot, &self.title)
+    }
 }
 
 fn draw_surface<DB: DrawingBackend>(
@@ -407,7 +424,10 @@ pub fn draw_surface_figure(
     both_formats(
         stem,
         size,
-        &|area, _| draw_surface(area, case, snapshot, &title),
-        &|area| draw_surface(area, case, snapshot, &title),
+        &Surface {
+            case,
+            snapshot,
+            title,
+        },
     )
 }

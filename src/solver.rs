@@ -254,6 +254,24 @@ impl Simulation {
         sim
     }
 
+    /// Gap δ (m) between each wall and the liquid's edge at rest: the wall standoff of the outer
+    /// particles less half a spacing. The repulsive walls make the liquid fill the tank shrunk by
+    /// δ on every side (README, "The wall gap").
+    pub fn wall_gap(case: &Case) -> Real {
+        Self::wall_standoff(case) - 0.5 * case.sph.particle_spacing
+    }
+
+    /// The tank the model effectively solves: the case's tank shrunk by the wall gap δ on every
+    /// side, the reference for its exact hydrostatics and linear sloshing frequencies.
+    pub fn effective_tank(case: &Case) -> TankShape {
+        let gap = Self::wall_gap(case);
+        TankShape {
+            breadth: case.tank.breadth - 2.0 * gap,
+            height: case.tank.height - 2.0 * gap,
+            bottom_above_axis: case.tank.bottom_above_axis + gap,
+        }
+    }
+
     /// Distance (m) from a wall at which the repulsion of eq. (9) carries the hydrostatic load of
     /// the bottom row, f/h·F_b(u) = g·depth/dp: the lattice starts there so that settling is short.
     pub fn wall_standoff(case: &Case) -> Real {

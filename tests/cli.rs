@@ -187,3 +187,40 @@ fn analyze_refuses_a_bad_signal() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("line 3"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn bench_prints_a_well_formed_row() {
+    let dir = scratch("bench");
+    let csv = dir.join("bench.csv");
+    let out = slosh(&[
+        "bench",
+        "--particles",
+        "300",
+        "--threads-list",
+        "1",
+        "--sim-time",
+        "0.005",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(table.lines().count(), 2, "{table}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(slosh::bench::BenchRow::CSV_HEADER));
+    let row = slosh::bench::BenchRow::from_csv(lines.next().unwrap()).expect("a row");
+    assert!(
+        row.fluid_particles > 250 && row.fluid_particles < 350,
+        "{row:?}"
+    );
+    assert_eq!(row.threads, 1);
+    assert!(row.steps > 0 && row.wall_seconds > 0.0 && row.mean_dt > 0.0);
+    // The row's simulated time is the one asked for (steps × mean dt).
+    assert!((row.steps as f64 * row.mean_dt - 0.005).abs() < 1e-9);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,7 +4,7 @@
 mod common;
 
 use common::coarse_case;
-use slosh::geometry::{sloshing_frequency, TankShape};
+use slosh::geometry::sloshing_frequency;
 use slosh::motion::Pose;
 use slosh::run::{max_speed, settle, Silent};
 use slosh::solver::Simulation;
@@ -69,12 +69,7 @@ fn heeled_tank_moment_is_the_static_moment_of_the_liquid_weight() {
     let moment = sum / count as Real;
     // The repulsive walls hold the liquid's edge δ = standoff − dp/2 off every wall, so the
     // liquid fills the tank shrunk by δ on each side: that is the geometry the model solves.
-    let gap = Simulation::wall_standoff(&case) - 0.5 * case.sph.particle_spacing;
-    let effective = TankShape {
-        breadth: case.tank.breadth - 2.0 * gap,
-        height: case.tank.height - 2.0 * gap,
-        bottom_above_axis: case.tank.bottom_above_axis + gap,
-    };
+    let effective = Simulation::effective_tank(&case);
     let angle = 3.0_f64.to_radians();
     let expected = effective.static_moment(angle, liquid_area, case.liquid.density);
     let nominal = case
@@ -98,8 +93,11 @@ fn free_sloshing_oscillates_at_the_first_linear_frequency() {
     case.run.settling_time = 1.0;
     case.validate().unwrap();
     // The linear ω_1 of the tank the model solves: its walls hold the liquid δ off each side.
-    let gap = Simulation::wall_standoff(&case) - 0.5 * case.sph.particle_spacing;
-    let omega_1 = sloshing_frequency(1, case.tank.breadth - 2.0 * gap, case.liquid.depth);
+    let omega_1 = sloshing_frequency(
+        1,
+        Simulation::effective_tank(&case).breadth,
+        case.liquid.depth,
+    );
     let nominal = sloshing_frequency(1, case.tank.breadth, case.liquid.depth);
     let period = 2.0 * std::f64::consts::PI / omega_1;
     let mut sim = Simulation::new(&case);

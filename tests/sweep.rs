@@ -4,7 +4,6 @@
 mod common;
 
 use slosh::case::Case;
-use slosh::geometry::TankShape;
 use slosh::solver::Simulation;
 use slosh::sweep::{run_sweep, QuietSweep, SweepError, SweepFolder};
 use slosh::Real;
@@ -63,13 +62,7 @@ fn slow_roll_gives_the_quasi_static_moment() {
     let result = &outcome.results[0];
     // The quasi-static first harmonic of the tank the model solves: the walls hold the liquid
     // δ off every side (see the heeled-tank test); the nominal tank's is in the results file.
-    let gap = Simulation::wall_standoff(&case) - 0.5 * case.sph.particle_spacing;
-    let effective = TankShape {
-        breadth: case.tank.breadth - 2.0 * gap,
-        height: case.tank.height - 2.0 * gap,
-        bottom_above_axis: case.tank.bottom_above_axis + gap,
-    };
-    let expected = effective.quasi_static_amplitude(
+    let expected = Simulation::effective_tank(&case).quasi_static_amplitude(
         case.roll_amplitude(),
         case.tank.breadth * case.liquid.depth,
         case.liquid.density,
