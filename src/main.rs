@@ -399,10 +399,12 @@ impl slosh::sweep::SweepObserver for SweepBars {
         }
         self.overall.inc(1);
         let how = if computed { "computed" } else { "already done" };
-        self.overall.println(format!(
-            "ω = {:.3} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
-            result.omega, result.amplitude_nm, result.phase_lag_deg
-        ));
+        self.multi.suspend(|| {
+            println!(
+                "ω = {:.3} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
+                result.omega, result.amplitude_nm, result.phase_lag_deg
+            )
+        });
     }
 }
 

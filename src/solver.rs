@@ -175,7 +175,7 @@ pub struct Simulation {
     steps: u64,
     fluid_cells: CellList,
     boundary_cells: CellList,
-    neighbor_lists: Option<ListReference>,
+    list_reference: Option<ListReference>,
     fluid_neighbors: NeighborList,
     wall_neighbors: NeighborList,
     skin: Real,
@@ -193,7 +193,7 @@ pub struct Simulation {
 
 impl Simulation {
     /// Builds the initial state of a validated case: a lattice filling the liquid rectangle with
-    /// hydrostatic densities (inverse of eq. 8), at rest, the tank upright.
+    /// hydrostatic densities (inverse of eq. 8), at rest, the tank still at its heel angle.
     pub fn new(case: &Case) -> Self {
         let h = case.smoothing_length();
         let kernel = CubicSpline::new(h);
@@ -235,7 +235,7 @@ impl Simulation {
             boundary_cells: CellList::new(
                 (kernel.support_radius().powi(2) + max_spacing.powi(2)).sqrt() + SKIN * h,
             ),
-            neighbor_lists: None,
+            list_reference: None,
             fluid_neighbors: NeighborList::default(),
             wall_neighbors: NeighborList::default(),
             skin: SKIN * h,
@@ -571,7 +571,7 @@ impl Simulation {
     /// displacement, compared with the skin). With `allow_permute`, a rebuild also puts the
     /// particles in cell order for locality.
     fn update_lists(&mut self, allow_permute: bool) {
-        if let Some(reference) = &self.neighbor_lists {
+        if let Some(reference) = &self.list_reference {
             let fluid_moved = max_displacement(
                 &self.fluid.x,
                 &self.fluid.y,
@@ -615,7 +615,7 @@ impl Simulation {
             self.boundary_cells.cell_size(),
             false,
         );
-        let reference = self.neighbor_lists.get_or_insert_with(Default::default);
+        let reference = self.list_reference.get_or_insert_with(Default::default);
         for (target, source) in [
             (&mut reference.fluid_x, x),
             (&mut reference.fluid_y, y),

@@ -48,7 +48,9 @@ impl MotionWindow {
 
 /// The window policy. With T = 2π/ω and T_1 = 2π/ω_1 the first sloshing period:
 /// - from ω_1/2 up: free sloshing excited by the start decays over a few T_1, so the transient
-///   is max(3, ⌈2 T_1/T⌉) periods and as many are analysed;
+///   is max(3, ⌈2 T_1/T⌉) periods; max(3, ⌈4 T_1/T⌉) periods are analysed (at high ω the
+///   small moment fluctuates from period to period, and 5 periods at 6 rad/s moved by 3.4% when
+///   doubled, 10 by 0.6%);
 /// - below ω_1/2 the response is nearly quasi-static and a period is long: the transient is
 ///   2 T_1 of time (at least the ramp) and one period is analysed (the cap).
 ///
@@ -61,8 +63,8 @@ pub fn window_policy(omega: Real, omega_1: Real, scale: Real) -> MotionWindow {
     let (transient_periods, analysed) = if period > 2.0 * first_period {
         ((2.0 * first_period / period).max(ramp_periods), 1.0)
     } else {
-        let n = (2.0 * first_period / period).ceil().max(3.0);
-        (n, n)
+        let transient = (2.0 * first_period / period).ceil().max(3.0);
+        (transient, (4.0 * first_period / period).ceil().max(3.0))
     };
     MotionWindow {
         ramp_periods,
