@@ -220,7 +220,7 @@ fn bench_prints_a_well_formed_row() {
     );
     assert_eq!(row.threads, 1);
     assert!(row.steps > 0 && row.wall_seconds > 0.0 && row.mean_dt > 0.0);
-    // The row's simulated time is the one asked for (steps × mean dt).
-    assert!((row.steps as f64 * row.mean_dt - 0.005).abs() < 1e-9);
+    // The row's simulated time is the one asked for (steps × mean dt; the CSV keeps 5 digits).
+    assert!((row.steps as f64 * row.mean_dt / 0.005 - 1.0).abs() < 1e-4);
     let _ = std::fs::remove_dir_all(&dir);
 }
