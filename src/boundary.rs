@@ -33,8 +33,9 @@ pub struct BoundaryParticles {
 }
 
 impl BoundaryParticles {
-    /// Particles along the four walls of `tank`, at most `target_spacing` apart.
-    pub fn for_tank(tank: &TankShape, target_spacing: Real) -> Self {
+    /// Particles along the walls of `tank` (the top one too unless `open_top`), at most
+    /// `target_spacing` apart.
+    pub fn for_tank(tank: &TankShape, target_spacing: Real, open_top: bool) -> Self {
         let mut b = Self::default();
         let [bl, br, tr, tl] = tank.corners();
         // Walls as (start, end, inward normal).
@@ -44,7 +45,10 @@ impl BoundaryParticles {
             (tr, tl, [0.0, -1.0]), // top
             (tl, bl, [1.0, 0.0]),  // left
         ];
-        for (start, end, normal) in walls {
+        for (k, (start, end, normal)) in walls.into_iter().enumerate() {
+            if open_top && k == 2 {
+                continue;
+            }
             let length = ((end[0] - start[0]).powi(2) + (end[1] - start[1]).powi(2)).sqrt();
             let intervals = (length / target_spacing).ceil().max(1.0) as usize;
             let spacing = length / intervals as Real;
@@ -152,7 +156,7 @@ mod tests {
             height: 0.14,
             bottom_above_axis: 0.10,
         };
-        let b = BoundaryParticles::for_tank(&tank, 0.003);
+        let b = BoundaryParticles::for_tank(&tank, 0.003, false);
         // ceil(0.64/0.003) = 214 intervals, ceil(0.14/0.003) = 47: 2·215 + 2·48 particles.
         assert_eq!(b.len(), 2 * 215 + 2 * 48);
         for k in 0..b.len() {
@@ -176,7 +180,7 @@ mod tests {
             height: 0.5,
             bottom_above_axis: 0.0,
         };
-        let b = BoundaryParticles::for_tank(&tank, 0.01);
+        let b = BoundaryParticles::for_tank(&tank, 0.01, false);
         let force = RepulsiveForce::new(0.013, 25.0, 0.01);
         let total = |x: Real| -> Real {
             (0..b.len())

@@ -23,6 +23,52 @@ pub struct Case {
     /// Run control and output.
     #[serde(default)]
     pub run: RunSection,
+    /// Free-surface elevation gauges: vertical lines fixed to the tank.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<GaugeSection>,
+    /// Pressure probes: points fixed to the tank.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub probes: Vec<ProbeSection>,
+    /// The motion table named by `motion.table`, read by `Case::load` (not part of the TOML).
+    #[serde(skip)]
+    pub motion_table: Option<crate::motion::MotionTable>,
+}
+
+/// A free-surface elevation gauge: the vertical line x = `x` of tank coordinates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugeSection {
+    /// Name, used in the output column `gauge_<name>_m`.
+    pub name: String,
+    /// Tank x coordinate of the line (m).
+    pub x: Real,
+}
+
+/// A pressure probe at the tank point (x, y) (m, tank coordinates).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSection {
+    /// Name, used in the output column `probe_<name>_Pa`.
+    pub name: String,
+    /// Tank x (m).
+    pub x: Real,
+    /// Tank y (m).
+    pub y: Real,
+}
+
+/// An extra harmonic component of the motion, a·sin(ωt + φ).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicSection {
+    /// `roll` (amplitude in degrees), `sway` or `heave` (amplitude in m).
+    pub dof: crate::motion::Dof,
+    /// Amplitude a (degrees for roll, m for sway and heave).
+    pub amplitude: Real,
+    /// ω (rad/s).
+    pub omega: Real,
+    /// φ (degrees).
+    #[serde(default)]
+    pub phase_deg: Real,
 }
 
 /// Rectangular tank, in metres; tank coordinates have their origin on the roll axis.
@@ -35,6 +81,9 @@ pub struct TankSection {
     pub height: Real,
     /// Out-of-plane width w (m): the tank moment is the 2D moment times w.
     pub width: Real,
+    /// No top wall (e.g. a dam-break tank); particles may rise above the tank height.
+    #[serde(default)]
+    pub open_top: bool,
     /// Distance d from the roll axis up to the tank bottom (m); negative puts the axis above it.
     pub bottom_above_axis: Real,
 }
@@ -47,6 +96,10 @@ pub struct LiquidSection {
     pub depth: Real,
     /// Reference density ρ0 (kg/m³).
     pub density: Real,
+    /// The liquid as a union of rectangles [x0, y0, x1, y1] (m), measured from the tank's inner
+    /// bottom-left corner (e.g. a dam-break column); when absent, a layer of `depth`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regions: Option<Vec<[Real; 4]>>,
 }
 
 /// SPH discretisation (paper section 3) and model constants.
@@ -108,6 +161,13 @@ pub struct MotionSection {
     pub periods: Real,
     /// Leading periods left out of the analysis as transient.
     pub transient_periods: Real,
+    /// Extra harmonic components (sway, heave, roll), added to the roll above.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub harmonic: Vec<HarmonicSection>,
+    /// A motion table (CSV `t_s,x_m,y_m,angle_deg`, path relative to the case file), added to
+    /// the harmonic motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<String>,
 }
 
 /// Run control and output.
@@ -121,6 +181,13 @@ pub struct RunSection {
     /// The analysis always uses every time step.
     #[serde(default)]
     pub output_interval: Real,
+    /// Interval between rows of `gauges.csv` (s), when the case has gauges or probes.
+    #[serde(default = "default_probe_interval")]
+    pub probe_interval: Real,
+}
+
+fn default_probe_interval() -> Real {
+    1e-3
 }
 
 fn default_settling_time() -> Real {
@@ -132,6 +199,7 @@ impl Default for RunSection {
         Self {
             settling_time: default_settling_time(),
             output_interval: 0.0,
+            probe_interval: default_probe_interval(),
         }
     }
 }
@@ -186,6 +254,35 @@ impl Case {
     /// The embedded paper case.
     pub fn paper() -> Case {
         Case::from_toml(DEFAULT_CASE_TOML).expect("the embedded case is valid")
+    }
+
+    /// Reads, parses and validates a case file, with its motion table (relative to the file).
+    pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CaseError::Parse(format!("reading {}: {e}", path.display())))?;
+        let mut case = Case::from_toml(&text)?;
+        if let Some(table) = &case.motion.table {
+            let table_path = path
+                .parent()
+                .unwrap_or(std::path::Path::new("."))
+                .join(table);
+            let text = std::fs::read_to_string(&table_path).map_err(|e| CaseError::Invalid {
+                field: "motion.table",
+                value: table.clone(),
+                allowed: format!(
+                    "must name a readable CSV file ({}: {e})",
+                    table_path.display()
+                ),
+            })?;
+            let parsed =
+                crate::motion::MotionTable::from_csv(&text).map_err(|e| CaseError::Invalid {
+                    field: "motion.table",
+                    value: table.clone(),
+                    allowed: format!("must be a CSV of t_s,x_m,y_m,angle_deg: {e}"),
+                })?;
+            case.motion_table = Some(parsed);
+        }
+        Ok(case)
     }
 
     /// Parses and validates a case from TOML text.
@@ -320,6 +417,105 @@ impl Case {
         }
         non_negative("run.settling_time", self.run.settling_time)?;
         non_negative("run.output_interval", self.run.output_interval)?;
+        positive("run.probe_interval", self.run.probe_interval)?;
+        for h in &m.harmonic {
+            if !(h.amplitude.is_finite() && h.phase_deg.is_finite()) {
+                return Err(invalid(
+                    "motion.harmonic.amplitude",
+                    if h.amplitude.is_finite() {
+                        h.phase_deg
+                    } else {
+                        h.amplitude
+                    },
+                    "amplitude and phase_deg must be finite",
+                ));
+            }
+            if h.dof == crate::motion::Dof::Roll && h.amplitude.abs() >= 45.0 {
+                return Err(invalid(
+                    "motion.harmonic.amplitude",
+                    h.amplitude,
+                    "a roll component must stay below 45 degrees",
+                ));
+            }
+            positive("motion.harmonic.omega", h.omega)?;
+        }
+        self.validate_regions()?;
+        for g in &self.gauges {
+            if !(g.x.is_finite() && g.x.abs() < 0.5 * t.breadth) {
+                return Err(invalid(
+                    "gauges.x",
+                    g.x,
+                    format!(
+                        "gauge `{}` must lie inside the tank, |x| < B/2 = {}",
+                        g.name,
+                        0.5 * t.breadth
+                    ),
+                ));
+            }
+        }
+        for p in &self.probes {
+            let inside_x = p.x.is_finite() && p.x.abs() <= 0.5 * t.breadth;
+            let inside_y = p.y.is_finite()
+                && p.y >= t.bottom_above_axis
+                && p.y <= t.bottom_above_axis + t.height;
+            if !inside_x || !inside_y {
+                let value = if inside_x { p.y } else { p.x };
+                return Err(invalid(
+                    if inside_x { "probes.y" } else { "probes.x" },
+                    value,
+                    format!(
+                        "probe `{}` must lie in the tank or on its walls: |x| ≤ {}, {} ≤ y ≤ {}",
+                        p.name,
+                        0.5 * t.breadth,
+                        t.bottom_above_axis,
+                        t.bottom_above_axis + t.height
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Liquid rectangles inside the tank, each at least three spacings in both directions.
+    fn validate_regions(&self) -> Result<(), CaseError> {
+        let Some(regions) = &self.liquid.regions else {
+            return Ok(());
+        };
+        if self.motion.heel_deg != 0.0 {
+            return Err(invalid(
+                "motion.heel_deg",
+                self.motion.heel_deg,
+                "must be 0 when liquid.regions places the liquid (the rectangles are in the upright tank)",
+            ));
+        }
+        if regions.is_empty() {
+            return Err(CaseError::Invalid {
+                field: "liquid.regions",
+                value: "[]".into(),
+                allowed: "must hold at least one rectangle [x0, y0, x1, y1]".into(),
+            });
+        }
+        let dp = self.sph.particle_spacing;
+        for r in regions {
+            let [x0, y0, x1, y1] = *r;
+            let fits = r.iter().all(|v| v.is_finite())
+                && x0 >= 0.0
+                && y0 >= 0.0
+                && x1 <= self.tank.breadth
+                && y1 <= self.tank.height
+                && x1 - x0 >= MIN_DEPTH_IN_SPACINGS * dp
+                && y1 - y0 >= MIN_DEPTH_IN_SPACINGS * dp;
+            if !fits {
+                return Err(CaseError::Invalid {
+                    field: "liquid.regions",
+                    value: format!("{r:?}"),
+                    allowed: format!(
+                        "each rectangle [x0, y0, x1, y1] must lie in 0 ≤ x ≤ {}, 0 ≤ y ≤ {} (from the inner bottom-left corner) and span at least {MIN_DEPTH_IN_SPACINGS} spacings each way",
+                        self.tank.breadth, self.tank.height
+                    ),
+                });
+            }
+        }
         Ok(())
     }
 

@@ -68,10 +68,7 @@ impl TankShape {
     /// The liquid region (earth frame) of area `liquid_area` at rest in the tank tilted by `angle`:
     /// the tilted rectangle clipped by the level that encloses that area (bisection to 1e-14 m).
     pub fn liquid_polygon(&self, angle: Real, liquid_area: Real) -> Vec<[Real; 2]> {
-        let pose = Pose {
-            angle,
-            angular_velocity: 0.0,
-        };
+        let pose = Pose::tilted(angle);
         let corners = self.corners_in(&pose);
         let mut low = corners.iter().map(|c| c[1]).fold(Real::INFINITY, Real::min);
         let mut high = corners

@@ -34,6 +34,14 @@ pub struct RunWriter {
     interval: Real,
     next_row: Real,
     vtk: Option<VtkSeries>,
+    probes: Option<ProbeWriter>,
+}
+
+/// Writes `gauges.csv`: the case's gauges and probes every `run.probe_interval` seconds.
+struct ProbeWriter {
+    file: BufWriter<File>,
+    case: crate::case::Case,
+    next: Real,
 }
 
 impl RunWriter {
@@ -73,7 +81,23 @@ impl RunWriter {
             interval,
             next_row: Real::NEG_INFINITY,
             vtk,
+            probes: None,
         })
+    }
+
+    /// Also writes `gauges.csv` in `dir` if the case has gauges or probes.
+    pub fn with_probes(mut self, dir: &Path, case: &crate::case::Case) -> std::io::Result<Self> {
+        if case.gauges.is_empty() && case.probes.is_empty() {
+            return Ok(self);
+        }
+        let mut file = BufWriter::new(File::create(dir.join("gauges.csv"))?);
+        writeln!(file, "{}", crate::probes::header(case))?;
+        self.probes = Some(ProbeWriter {
+            file,
+            case: case.clone(),
+            next: 0.0,
+        });
+        Ok(self)
     }
 
     /// Writes the row of one sample.
@@ -94,6 +118,9 @@ impl RunWriter {
     /// Flushes the files (also done when dropped).
     pub fn finish(&mut self) -> std::io::Result<()> {
         self.series.flush()?;
+        if let Some(probes) = &mut self.probes {
+            probes.file.flush()?;
+        }
         if let Some(vtk) = &mut self.vtk {
             vtk.write_index()?;
         }
@@ -110,6 +137,14 @@ impl Observer for RunWriter {
         }
         if let Some(vtk) = &mut self.vtk {
             vtk.maybe_write(simulation)?;
+        }
+        if let Some(probes) = &mut self.probes {
+            if simulation.time() + 1e-12 >= probes.next {
+                let values = crate::probes::row(simulation, &probes.case);
+                let text: Vec<String> = values.iter().map(|v| format!("{v:.6e}")).collect();
+                writeln!(probes.file, "{}", text.join(","))?;
+                probes.next += probes.case.run.probe_interval;
+            }
         }
         Ok(())
     }

@@ -18,6 +18,7 @@ pub mod loads;
 pub mod motion;
 pub mod neighbors;
 pub mod particles;
+pub mod probes;
 pub mod report;
 pub mod run;
 pub mod solver;

@@ -215,11 +215,7 @@ fn main() -> Result<()> {
 fn load_case(path: Option<&Path>) -> Result<Case> {
     match path {
         None => Ok(Case::paper()),
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading case file {}", path.display()))?;
-            Case::from_toml(&text).with_context(|| format!("in case file {}", path.display()))
-        }
+        Some(path) => Case::load(path).with_context(|| format!("in case file {}", path.display())),
     }
 }
 
@@ -280,7 +276,8 @@ fn run(
     }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     std::fs::write(out.join("case.toml"), case.to_toml())?;
-    let writer = RunWriter::create(out, case.tank.width, case.run.output_interval, vtk_every)?;
+    let writer = RunWriter::create(out, case.tank.width, case.run.output_interval, vtk_every)?
+        .with_probes(out, &case)?;
     let bar = ProgressBar::new(1000);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise}, eta {eta}]")
@@ -480,7 +477,16 @@ fn sweep(
         &bars,
     );
     bars.overall.finish_and_clear();
-    let outcome = outcome?;
+    let outcome = match outcome {
+        Ok(outcome) => outcome,
+        Err(error) => {
+            // Draw what finished before reporting the failure: those results are kept.
+            if folder.all_results().map(|r| !r.is_empty()).unwrap_or(false) {
+                report(out, None)?;
+            }
+            return Err(error.into());
+        }
+    };
     println!(
         "{} frequencies computed, {} already done, in {:.1} s",
         outcome.computed.len(),

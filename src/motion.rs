@@ -1,96 +1,248 @@
-//! Prescribed rigid motion of the tank about the roll axis (the origin of tank coordinates).
-//! Boundary particles follow it rigidly; gravity stays fixed in the earth frame.
+//! Prescribed rigid motion of the tank: rotation about the roll axis (the origin of tank
+//! coordinates) and translation of that axis (sway along x, heave along y). Boundary particles
+//! follow it rigidly; gravity stays fixed in the earth frame.
 
 use crate::Real;
 use std::f64::consts::PI;
 
-/// Rigid pose of the tank at one instant: rotation about the roll axis, counter-clockwise positive.
+/// Rigid pose of the tank at one instant: rotation about the roll axis, counter-clockwise
+/// positive, and the earth position of the roll axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
     /// Roll angle θ (rad).
     pub angle: Real,
     /// dθ/dt (rad/s).
     pub angular_velocity: Real,
+    /// Earth position of the roll axis (m): sway along x, heave along y.
+    pub offset: [Real; 2],
+    /// Velocity of the roll axis (m/s).
+    pub velocity: [Real; 2],
 }
 
 impl Pose {
-    /// The tank at rest, upright.
+    /// The tank at rest, upright, its roll axis at the earth origin.
     pub const UPRIGHT: Pose = Pose {
         angle: 0.0,
         angular_velocity: 0.0,
+        offset: [0.0, 0.0],
+        velocity: [0.0, 0.0],
     };
+
+    /// The tank at rest, rolled by `angle` about the axis at the earth origin.
+    pub fn tilted(angle: Real) -> Pose {
+        Pose {
+            angle,
+            ..Pose::UPRIGHT
+        }
+    }
 
     /// Earth coordinates of a point given in tank coordinates.
     #[inline]
     pub fn to_earth(&self, tank: [Real; 2]) -> [Real; 2] {
-        let (s, c) = self.angle.sin_cos();
-        [c * tank[0] - s * tank[1], s * tank[0] + c * tank[1]]
+        self.rotation().to_earth(tank)
     }
 
     /// Tank coordinates of a point given in earth coordinates.
     #[inline]
     pub fn to_tank(&self, earth: [Real; 2]) -> [Real; 2] {
-        let (s, c) = self.angle.sin_cos();
-        [c * earth[0] + s * earth[1], -s * earth[0] + c * earth[1]]
+        self.rotation().to_tank(earth)
     }
 
-    /// A fixed-angle rotation for transforming many points without recomputing sin and cos.
+    /// A fixed pose for transforming many points without recomputing sin and cos.
     pub fn rotation(&self) -> Rotation {
         let (sin, cos) = self.angle.sin_cos();
-        Rotation { sin, cos }
+        Rotation {
+            sin,
+            cos,
+            offset: self.offset,
+        }
     }
 }
 
-/// Rotation by a fixed angle, sin and cos precomputed.
+/// A pose's rotation (sin and cos precomputed) and translation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rotation {
     sin: Real,
     cos: Real,
+    offset: [Real; 2],
 }
 
 impl Rotation {
-    /// Tank → earth.
+    /// Tank → earth, for points.
     #[inline]
     pub fn to_earth(&self, p: [Real; 2]) -> [Real; 2] {
+        let [x, y] = self.rotate(p);
+        [x + self.offset[0], y + self.offset[1]]
+    }
+
+    /// Earth → tank, for points.
+    #[inline]
+    pub fn to_tank(&self, p: [Real; 2]) -> [Real; 2] {
+        let (x, y) = (p[0] - self.offset[0], p[1] - self.offset[1]);
+        [self.cos * x + self.sin * y, -self.sin * x + self.cos * y]
+    }
+
+    /// Tank → earth, for directions (no translation).
+    #[inline]
+    pub fn rotate(&self, p: [Real; 2]) -> [Real; 2] {
         [
             self.cos * p[0] - self.sin * p[1],
             self.sin * p[0] + self.cos * p[1],
         ]
     }
+}
 
-    /// Earth → tank.
-    #[inline]
-    pub fn to_tank(&self, p: [Real; 2]) -> [Real; 2] {
-        [
-            self.cos * p[0] + self.sin * p[1],
-            -self.sin * p[0] + self.cos * p[1],
-        ]
+/// A degree of freedom of the tank motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Dof {
+    /// Rotation about the roll axis (amplitude in rad inside, degrees in case files).
+    Roll,
+    /// Horizontal translation (m).
+    Sway,
+    /// Vertical translation (m).
+    Heave,
+}
+
+/// One harmonic component a·sin(ωt + φ) of the motion along `dof`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicComponent {
+    /// Degree of freedom.
+    pub dof: Dof,
+    /// Amplitude a (rad for roll, m for sway and heave).
+    pub amplitude: Real,
+    /// Angular frequency ω (rad/s).
+    pub omega: Real,
+    /// Phase φ (rad).
+    pub phase: Real,
+}
+
+/// A motion given as a table of (t, x, y, θ) samples, linearly interpolated (velocities are the
+/// slopes of the segments); held at the first and last samples outside the table.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MotionTable {
+    /// Times (s), increasing.
+    pub times: Vec<Real>,
+    /// Sway x (m).
+    pub x: Vec<Real>,
+    /// Heave y (m).
+    pub y: Vec<Real>,
+    /// Roll angle (rad).
+    pub angle: Vec<Real>,
+}
+
+impl MotionTable {
+    /// Parses a CSV of `t_s,x_m,y_m,angle_deg` (header line and `#` comments allowed).
+    pub fn from_csv(text: &str) -> Result<Self, String> {
+        let mut table = MotionTable::default();
+        for (number, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let values: Result<Vec<Real>, _> =
+                line.split(',').map(|v| v.trim().parse::<Real>()).collect();
+            match values {
+                Ok(v) if v.len() == 4 && v.iter().all(|x| x.is_finite()) => {
+                    if let Some(&last) = table.times.last() {
+                        if v[0] <= last {
+                            return Err(format!(
+                                "line {}: time {} does not increase (previous {last})",
+                                number + 1,
+                                v[0]
+                            ));
+                        }
+                    }
+                    table.times.push(v[0]);
+                    table.x.push(v[1]);
+                    table.y.push(v[2]);
+                    table.angle.push(v[3].to_radians());
+                }
+                _ if table.times.is_empty() && number == 0 => {}
+                _ => return Err(format!(
+                    "line {}: expected four finite numbers `t_s,x_m,y_m,angle_deg`, found `{line}`",
+                    number + 1
+                )),
+            }
+        }
+        if table.times.len() < 2 {
+            return Err("the motion table needs at least two rows".into());
+        }
+        Ok(table)
+    }
+
+    /// Position (x, y, θ) and velocity at time `t`.
+    pub fn sample(&self, t: Real) -> ([Real; 3], [Real; 3]) {
+        let n = self.times.len();
+        let at = |k: usize| [self.x[k], self.y[k], self.angle[k]];
+        if t <= self.times[0] {
+            return (at(0), [0.0; 3]);
+        }
+        if t >= self.times[n - 1] {
+            return (at(n - 1), [0.0; 3]);
+        }
+        let k = self.times.partition_point(|&s| s <= t).clamp(1, n - 1);
+        let (t0, t1) = (self.times[k - 1], self.times[k]);
+        let w = (t - t0) / (t1 - t0);
+        let (a, b) = (at(k - 1), at(k));
+        let position = [0, 1, 2].map(|i| a[i] + w * (b[i] - a[i]));
+        let velocity = [0, 1, 2].map(|i| (b[i] - a[i]) / (t1 - t0));
+        (position, velocity)
     }
 }
 
-/// Forced harmonic roll θ(t) = θ0 + θa s(t) sin(ωt) (conventions, with a static heel θ0), with
-/// an optional smooth start s(t) = ½(1 − cos(π t / T_ramp)) for t < T_ramp and 1 afterwards.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HarmonicRoll {
-    /// Static heel θ0 (rad) about which the tank rolls; the tank holds it while settling.
+/// The prescribed motion: a static heel θ0 plus harmonic components (roll, sway, heave, each
+/// with its amplitude, frequency and phase) ramped in by s(t) = ½(1 − cos(π t / T_ramp)), plus an
+/// optional table. The tank is still at its heel for t ≤ 0.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TankMotion {
+    /// Static heel θ0 (rad).
     pub heel: Real,
-    /// Roll amplitude θa (rad).
-    pub amplitude: Real,
-    /// Angular frequency ω (rad/s); 0 keeps the tank still.
-    pub omega: Real,
+    /// Harmonic components.
+    pub components: Vec<HarmonicComponent>,
     /// Duration of the smooth start (s); 0 starts abruptly.
     pub ramp_duration: Real,
+    /// A tabulated motion added to the rest (not ramped).
+    pub table: Option<MotionTable>,
 }
 
-impl HarmonicRoll {
-    /// The roll of a case's `[motion]` section.
-    pub fn of_case(case: &crate::case::Case) -> Self {
+impl TankMotion {
+    /// The conventions' forced roll θ(t) = θa s(t) sin(ωt) with a heel θ0.
+    pub fn roll(heel: Real, amplitude: Real, omega: Real, ramp_duration: Real) -> Self {
         Self {
-            heel: case.motion.heel_deg.to_radians(),
-            amplitude: case.roll_amplitude(),
-            omega: case.motion.omega,
-            ramp_duration: case.motion.ramp_periods * case.period(),
+            heel,
+            components: vec![HarmonicComponent {
+                dof: Dof::Roll,
+                amplitude,
+                omega,
+                phase: 0.0,
+            }],
+            ramp_duration,
+            table: None,
         }
+    }
+
+    /// The motion of a case's `[motion]` section.
+    pub fn of_case(case: &crate::case::Case) -> Self {
+        let mut motion = Self::roll(
+            case.motion.heel_deg.to_radians(),
+            case.roll_amplitude(),
+            case.motion.omega,
+            case.motion.ramp_periods * case.period(),
+        );
+        for h in &case.motion.harmonic {
+            motion.components.push(HarmonicComponent {
+                dof: h.dof,
+                amplitude: match h.dof {
+                    Dof::Roll => h.amplitude.to_radians(),
+                    Dof::Sway | Dof::Heave => h.amplitude,
+                },
+                omega: h.omega,
+                phase: h.phase_deg.to_radians(),
+            });
+        }
+        motion.table = case.motion_table.clone();
+        motion
     }
 
     /// Ramp factor s(t) and its derivative.
@@ -108,25 +260,45 @@ impl HarmonicRoll {
         }
     }
 
-    /// Pose at time `t` (s); the tank is still at the heel angle for t ≤ 0.
+    /// Pose at time `t` (s), with exact (analytic) velocities for the harmonic part.
     pub fn pose(&self, t: Real) -> Pose {
-        if t <= 0.0 || self.omega == 0.0 {
-            return Pose {
-                angle: self.heel,
-                angular_velocity: 0.0,
-            };
+        let mut pose = Pose::tilted(self.heel);
+        if t <= 0.0 {
+            return pose;
         }
         let (s, ds) = self.ramp(t);
-        let (sin, cos) = (self.omega * t).sin_cos();
-        Pose {
-            angle: self.heel + self.amplitude * s * sin,
-            angular_velocity: self.amplitude * (ds * sin + s * self.omega * cos),
+        for c in &self.components {
+            if c.omega == 0.0 || c.amplitude == 0.0 {
+                continue;
+            }
+            let (sin, cos) = (c.omega * t + c.phase).sin_cos();
+            let value = c.amplitude * s * sin;
+            let rate = c.amplitude * (ds * sin + s * c.omega * cos);
+            match c.dof {
+                Dof::Roll => {
+                    pose.angle += value;
+                    pose.angular_velocity += rate;
+                }
+                Dof::Sway => {
+                    pose.offset[0] += value;
+                    pose.velocity[0] += rate;
+                }
+                Dof::Heave => {
+                    pose.offset[1] += value;
+                    pose.velocity[1] += rate;
+                }
+            }
         }
-    }
-
-    /// Period 2π/ω (s).
-    pub fn period(&self) -> Real {
-        2.0 * PI / self.omega
+        if let Some(table) = &self.table {
+            let (p, v) = table.sample(t);
+            pose.offset[0] += p[0];
+            pose.offset[1] += p[1];
+            pose.angle += p[2];
+            pose.velocity[0] += v[0];
+            pose.velocity[1] += v[1];
+            pose.angular_velocity += v[2];
+        }
+        pose
     }
 }
 
@@ -134,33 +306,92 @@ impl HarmonicRoll {
 mod tests {
     use super::*;
 
+    fn mixed() -> TankMotion {
+        let mut motion = TankMotion::roll(0.05, 0.1, 2.65, 2.0);
+        motion.components.push(HarmonicComponent {
+            dof: Dof::Sway,
+            amplitude: 0.03,
+            omega: 4.8,
+            phase: 0.7,
+        });
+        motion.components.push(HarmonicComponent {
+            dof: Dof::Heave,
+            amplitude: 0.01,
+            omega: 1.3,
+            phase: -0.4,
+        });
+        motion
+    }
+
     #[test]
-    fn angular_velocity_is_the_derivative_of_the_angle() {
-        let roll = HarmonicRoll {
-            heel: 0.05,
-            amplitude: 0.1,
-            omega: 2.65,
-            ramp_duration: 2.0,
-        };
+    fn velocities_are_the_derivatives_of_the_positions() {
+        let motion = mixed();
         let step = 1e-6;
         for k in 1..400 {
+            // Off the ramp's end (t = 2), where the second derivative jumps.
             let t = k as Real * 0.01 + 0.003;
-            let fd = (roll.pose(t + step).angle - roll.pose(t - step).angle) / (2.0 * step);
-            // Central difference error ~ step²·θ''' ≈ 1e-12·2: 1e-8 is ample.
-            assert!((fd - roll.pose(t).angular_velocity).abs() < 1e-8, "t = {t}");
+            let (a, b, p) = (motion.pose(t - step), motion.pose(t + step), motion.pose(t));
+            // Central difference error ~ step²·x''' ≈ 1e-12·(ω³ a ≈ 3): 1e-8 is ample.
+            assert!(((b.angle - a.angle) / (2.0 * step) - p.angular_velocity).abs() < 1e-8);
+            for i in 0..2 {
+                let fd = (b.offset[i] - a.offset[i]) / (2.0 * step);
+                assert!((fd - p.velocity[i]).abs() < 1e-8, "t = {t}, axis {i}");
+            }
         }
     }
 
     #[test]
-    fn rotation_is_counter_clockwise_and_invertible() {
+    fn a_table_of_a_harmonic_motion_gives_the_same_trajectory() {
+        let harmonic = mixed();
+        let mut table = MotionTable::default();
+        let dt = 1e-3;
+        for k in 0..=6000 {
+            let t = k as Real * dt;
+            let p = harmonic.pose(t);
+            table.times.push(t);
+            table.x.push(p.offset[0]);
+            table.y.push(p.offset[1]);
+            table.angle.push(p.angle - harmonic.heel);
+        }
+        let tabulated = TankMotion {
+            heel: harmonic.heel,
+            components: Vec::new(),
+            ramp_duration: 0.0,
+            table: Some(table),
+        };
+        for k in 1..590 {
+            let t = k as Real * 0.0101;
+            let (a, b) = (harmonic.pose(t), tabulated.pose(t));
+            // Linear interpolation error ≤ dt²/8·max|x''| ≈ 1.25e-7·(ω² a ≈ 0.7): below 1e-7 m.
+            assert!((a.angle - b.angle).abs() < 1e-7, "t = {t}");
+            assert!((a.offset[0] - b.offset[0]).abs() < 1e-7, "t = {t}");
+            assert!((a.offset[1] - b.offset[1]).abs() < 1e-7, "t = {t}");
+            // Segment slopes approximate the velocity to dt·max|x''|/2.
+            assert!((a.velocity[0] - b.velocity[0]).abs() < 1e-3, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn rotation_is_counter_clockwise_about_the_moving_axis_and_invertible() {
         let pose = Pose {
             angle: 0.3,
-            angular_velocity: 0.0,
+            offset: [0.1, -0.02],
+            ..Pose::UPRIGHT
         };
         // The left end of the bottom (x < 0) goes down for θ > 0.
-        let left = pose.to_earth([-0.32, 0.1]);
+        let left = Pose::tilted(0.3).to_earth([-0.32, 0.1]);
         assert!(left[1] < 0.1);
-        let back = pose.to_tank(left);
+        let earth = pose.to_earth([-0.32, 0.1]);
+        assert!((earth[0] - left[0] - 0.1).abs() < 1e-15);
+        let back = pose.to_tank(earth);
         assert!((back[0] + 0.32).abs() < 1e-15 && (back[1] - 0.1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn motion_table_refuses_bad_rows() {
+        assert!(MotionTable::from_csv("t,x,y,a\n0,0,0,0\n1,0,0,1\n").is_ok());
+        let err = MotionTable::from_csv("t,x,y,a\n0,0,0,0\n0,0,0,1\n").unwrap_err();
+        assert!(err.contains("line 3"), "{err}");
+        assert!(MotionTable::from_csv("0,0,0,nan\n1,0,0,0\n").is_err());
     }
 }

@@ -336,10 +336,7 @@ where
     DB::ErrorType: 'static,
 {
     area.fill(&WHITE).map_err(|e| e.to_string())?;
-    let pose = Pose {
-        angle: snapshot.angle,
-        angular_velocity: 0.0,
-    };
+    let pose = Pose::tilted(snapshot.angle);
     let corners = case.tank_shape().corners_in(&pose);
     let (x0, x1) = range_of(corners.iter().map(|c| c[0]));
     let (y0, y_top) = range_of(corners.iter().map(|c| c[1]));

@@ -149,7 +149,7 @@ pub fn run_motion(
     case: &Case,
     observer: &mut dyn Observer,
 ) -> Result<Motion, RunError> {
-    simulation.set_motion(crate::motion::HarmonicRoll::of_case(case));
+    simulation.set_motion(crate::motion::TankMotion::of_case(case));
     let end = case.motion.periods * case.period();
     let settling_steps = simulation.steps();
     let settling_residual_speed = max_speed(&simulation);

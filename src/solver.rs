@@ -8,7 +8,7 @@ use crate::eos::Tait;
 use crate::geometry::TankShape;
 use crate::kernel::CubicSpline;
 use crate::loads::{BoundaryReaction, Loads};
-use crate::motion::{HarmonicRoll, Pose};
+use crate::motion::{Pose, TankMotion};
 use crate::neighbors::{CellList, NeighborList};
 use crate::particles::FluidParticles;
 use crate::viscosity::ArtificialViscosity;
@@ -160,7 +160,8 @@ const MIN_STEP_FRACTION: Real = 1e-3;
 #[derive(Debug, Clone)]
 pub struct Simulation {
     physics: Physics,
-    motion: HarmonicRoll,
+    motion: TankMotion,
+    open_top: bool,
     tank: TankShape,
     settling_time: Real,
     settling_damping_rate: Real,
@@ -206,7 +207,8 @@ impl Simulation {
         let wall =
             RepulsiveForce::new(h, case.sph.sound_speed, case.sph.boundary_force_coefficient);
         let tank = case.tank_shape();
-        let boundary = BoundaryParticles::for_tank(&tank, case.sph.boundary_spacing);
+        let boundary =
+            BoundaryParticles::for_tank(&tank, case.sph.boundary_spacing, case.tank.open_top);
         let fluid = Self::initial_lattice(case, &eos);
         let n = fluid.len();
         let max_spacing = boundary.spacing.iter().cloned().fold(0.0, Real::max);
@@ -218,7 +220,8 @@ impl Simulation {
                 viscosity,
                 wall,
             },
-            motion: HarmonicRoll::of_case(case),
+            motion: TankMotion::of_case(case),
+            open_top: case.tank.open_top,
             tank,
             settling_time: case.run.settling_time,
             settling_damping_rate: SETTLING_DAMPING * (GRAVITY / case.sph.particle_spacing).sqrt(),
@@ -301,6 +304,9 @@ impl Simulation {
     /// the wall standoff, stretched so that it keeps the liquid's area B·depth (each particle
     /// carries ρ0·B·depth/N); densities are hydrostatic below the lattice's own free surface.
     fn initial_lattice(case: &Case, eos: &Tait) -> FluidParticles {
+        if let Some(regions) = &case.liquid.regions {
+            return Self::region_lattice(case, eos, regions);
+        }
         if case.motion.heel_deg != 0.0 {
             return Self::level_lattice_in_heeled_tank(case, eos);
         }
@@ -328,16 +334,59 @@ impl Simulation {
         fluid
     }
 
+    /// The liquid as a union of rectangles (from the tank's inner bottom-left corner): each a
+    /// lattice of whole columns and rows of about dp, its sides on a wall kept at the wall
+    /// standoff and its free sides half a spacing in, each particle carrying ρ0·area/N of its
+    /// rectangle; points already inside an earlier rectangle are skipped. Densities are
+    /// hydrostatic below the rectangle's top.
+    fn region_lattice(case: &Case, eos: &Tait, regions: &[[Real; 4]]) -> FluidParticles {
+        let dp = case.sph.particle_spacing;
+        let standoff = Self::wall_standoff(case);
+        let (breadth, height) = (case.tank.breadth, case.tank.height);
+        let rho0 = case.liquid.density;
+        let mut fluid = FluidParticles::default();
+        let contains =
+            |r: &[Real; 4], x: Real, y: Real| x >= r[0] && x <= r[2] && y >= r[1] && y <= r[3];
+        for (k, r) in regions.iter().enumerate() {
+            let [x0, y0, x1, y1] = *r;
+            let columns = ((x1 - x0) / dp).round().max(2.0) as usize;
+            let rows = ((y1 - y0) / dp).round().max(2.0) as usize;
+            let on_wall = |value: Real, wall: Real| (value - wall).abs() < 1e-12;
+            // Centres of the outer particles: at the standoff from a wall, half a cell from a
+            // free side.
+            let inset = |at_wall: bool, cell: Real| if at_wall { standoff } else { 0.5 * cell };
+            let (cell_x, cell_y) = ((x1 - x0) / columns as Real, (y1 - y0) / rows as Real);
+            let left = x0 + inset(on_wall(x0, 0.0), cell_x);
+            let right = x1 - inset(on_wall(x1, breadth), cell_x);
+            let bottom = y0 + inset(on_wall(y0, 0.0), cell_y);
+            let top = y1 - inset(on_wall(y1, height), cell_y);
+            let dx = (right - left) / (columns - 1) as Real;
+            let dy = (top - bottom) / (rows - 1) as Real;
+            let mass = rho0 * (x1 - x0) * (y1 - y0) / (columns * rows) as Real;
+            let surface = top + 0.5 * dy;
+            for row in 0..rows {
+                let y = bottom + row as Real * dy;
+                for column in 0..columns {
+                    let x = left + column as Real * dx;
+                    if regions[..k].iter().any(|earlier| contains(earlier, x, y)) {
+                        continue;
+                    }
+                    let pressure = rho0 * GRAVITY * (surface - y);
+                    let tank_point = [x - 0.5 * breadth, case.tank.bottom_above_axis + y];
+                    fluid.push(tank_point, eos.density(pressure), pressure, mass);
+                }
+            }
+        }
+        fluid
+    }
+
     /// For a heeled tank: an earth-frame square lattice of spacing dp, kept at the wall standoff
     /// inside the tank, below the level whose particle count best matches the liquid area
     /// B·depth. Each particle has volume dp², so the liquid's area is N·dp² (within a row of B·depth).
     fn level_lattice_in_heeled_tank(case: &Case, eos: &Tait) -> FluidParticles {
         let dp = case.sph.particle_spacing;
         let standoff = Self::wall_standoff(case);
-        let pose = Pose {
-            angle: case.motion.heel_deg.to_radians(),
-            angular_velocity: 0.0,
-        };
+        let pose = Pose::tilted(case.motion.heel_deg.to_radians());
         let rotation = pose.rotation();
         let tank = case.tank_shape();
         let inside = |p: [Real; 2]| {
@@ -410,7 +459,7 @@ impl Simulation {
     }
 
     /// The prescribed motion.
-    pub fn motion(&self) -> &HarmonicRoll {
+    pub fn motion(&self) -> &TankMotion {
         &self.motion
     }
 
@@ -435,7 +484,7 @@ impl Simulation {
     }
 
     /// Replaces the motion (e.g. to hold the tank at a fixed tilt or stop it).
-    pub fn set_motion(&mut self, motion: HarmonicRoll) {
+    pub fn set_motion(&mut self, motion: TankMotion) {
         self.motion = motion;
     }
 
@@ -559,6 +608,23 @@ impl Simulation {
             }
         }
         forces
+    }
+
+    /// Calls `visit(k)` for every fluid particle k that may lie within 2h of the earth point
+    /// `point` (a superset, in a fixed order), for interpolation at arbitrary points.
+    pub fn for_each_fluid_near(&self, point: [Real; 2], visit: impl FnMut(usize)) {
+        if self.list_reference.is_none() {
+            return;
+        }
+        // The cells were built at the last list rebuild: since then particles moved less than
+        // half the skin, and the cells are 2h + skin wide.
+        self.fluid_cells
+            .for_each_candidate(point[0], point[1], visit);
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> &CubicSpline {
+        &self.physics.kernel
     }
 
     /// Neighbour-list rebuilds so far.
@@ -696,7 +762,7 @@ impl Simulation {
                 });
             }
             let [x, y] = rotation.to_tank([f.x[k], f.y[k]]);
-            if x < x_min || x > x_max || y < y_min || y > y_max {
+            if x < x_min || x > x_max || y < y_min || (y > y_max && !self.open_top) {
                 return Err(SimulationError::ParticleLeftTank {
                     time: self.time,
                     particle: f.id[k],

@@ -125,6 +125,9 @@ pub enum SweepError {
         /// What happened.
         error: RunError,
     },
+    /// Several frequencies failed (the others were kept).
+    #[error("{} frequencies failed:\n{}", .0.len(), .0.iter().map(|e| format!("  {e}")).collect::<Vec<_>>().join("\n"))]
+    Several(Vec<SweepError>),
     /// Files could not be read or written.
     #[error("{context}: {error}")]
     Io {
@@ -495,7 +498,11 @@ pub fn run_sweep(
         let mut failures = failures.into_inner().expect("not poisoned");
         if !failures.is_empty() {
             folder.write_results_csv()?;
-            return Err(failures.remove(0));
+            return Err(if failures.len() == 1 {
+                failures.remove(0)
+            } else {
+                SweepError::Several(failures)
+            });
         }
     }
     outcome.results = folder.write_results_csv()?;

@@ -32,6 +32,9 @@ fn case_file(dir: &Path, replacements: &[(&str, &str)]) -> PathBuf {
             .to_string();
         text = text.replacen(&line, &format!("{key} = {value}"), 1);
     }
+    text.push_str(
+        "\n[[gauges]]\nname = \"mid\"\nx = 0.0\n\n[[probes]]\nname = \"floor\"\nx = 0.1\ny = 0.1\n",
+    );
     let path = dir.join("case.toml");
     std::fs::write(&path, text).unwrap();
     path
@@ -99,6 +102,18 @@ fn run_writes_outputs_and_analyze_agrees() {
     }
     let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
     assert!(series.starts_with("t_s,theta_rad,"));
+    // Gauges and probes: a row every 1 ms of the 1.57 s of motion, elevations near the depth.
+    let gauges = std::fs::read_to_string(out_dir.join("gauges.csv")).unwrap();
+    let mut rows = gauges.lines();
+    assert_eq!(rows.next(), Some("t_s,gauge_mid_m,probe_floor_Pa"));
+    let rows: Vec<Vec<f64>> = rows
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!((rows.len() as i64 - 1571).abs() <= 2, "{} rows", rows.len());
+    assert!(
+        rows.iter().all(|r| r[1] > 0.02 && r[1] < 0.06),
+        "elevations off"
+    );
     // The VTK index lists every frame: t = 0, 0.3, ..., 1.5 s within 2 periods of 0.785 s.
     let pvd = std::fs::read_to_string(out_dir.join("vtk/fluid.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 6, "{pvd}");

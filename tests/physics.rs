@@ -112,6 +112,7 @@ fn free_sloshing_oscillates_at_the_first_linear_frequency() {
             Pose {
                 angle: amplitude * (omega_1 * t).sin(),
                 angular_velocity: amplitude * omega_1 * (omega_1 * t).cos(),
+                ..Pose::UPRIGHT
             }
         }
     };
