@@ -23,6 +23,7 @@ pub mod report;
 pub mod run;
 pub mod solver;
 pub mod sweep;
+pub mod validate;
 pub mod viscosity;
 
 /// Floating-point type of every physical quantity (moments are small differences of large sums).

@@ -110,6 +110,19 @@ enum Command {
         #[arg(long)]
         warmup_steps: u64,
     },
+    /// The validation suite: each case next to its digitised experiment; figures,
+    /// validation.csv (one error figure per comparison) and index.html in the output folder.
+    Validate {
+        /// Run only this case (`--list` shows the names).
+        #[arg(long = "case")]
+        only: Option<String>,
+        /// List the cases and stop.
+        #[arg(long)]
+        list: bool,
+        /// Output folder.
+        #[arg(long, default_value = "slosh-validation")]
+        out: PathBuf,
+    },
     /// Print the embedded default case (the paper's) as a TOML file to start from.
     Case,
     /// First harmonic of a measured signal (CSV: time s, angle, moment), the angle's own first
@@ -199,6 +212,7 @@ fn main() -> Result<()> {
             println!("{}", row.to_csv());
             Ok(())
         }
+        Command::Validate { only, list, out } => validate(only.as_deref(), list, &out),
         Command::Case => {
             print!("{DEFAULT_CASE_TOML}");
             Ok(())
@@ -617,5 +631,86 @@ fn bench(
         std::fs::write(path, rows.join("\n") + "\n")
             .with_context(|| format!("writing {}", path.display()))?;
     }
+    Ok(())
+}
+
+fn validate(only: Option<&str>, list: bool, out: &Path) -> Result<()> {
+    let suite = slosh::validate::suite();
+    if list {
+        for c in &suite {
+            println!("{:<22} {}", c.name, c.title);
+        }
+        return Ok(());
+    }
+    let cases: Vec<_> = match only {
+        Some(name) => {
+            let found: Vec<_> = suite.into_iter().filter(|c| c.name == name).collect();
+            if found.is_empty() {
+                bail!("no validation case `{name}` (slosh validate --list shows them)");
+            }
+            found
+        }
+        None => suite,
+    };
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut csv =
+        String::from("case,comparison,data_file,metric,value,points_compared,wall_seconds\n");
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>slosh validation</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto}img{max-width:100%}td,th{padding:2px 8px;text-align:left}</style></head><body>\n<h1>slosh validation</h1>\n",
+    );
+    html.push_str(&format!("<p>slosh {}. Each figure: the simulation (line) and the digitised experiment (triangles). The error is the RMS difference at the measured times, in the units of the data.</p>\n<table><tr><th>case</th><th>comparison</th><th>RMS error</th><th>points</th></tr>\n", env!("CARGO_PKG_VERSION")));
+    let mut sections = String::new();
+    for c in &cases {
+        let bar = ProgressBar::new_spinner();
+        bar.set_message(format!("validating {}", c.name));
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        let started = Instant::now();
+        let result = slosh::validate::run_validation(c);
+        bar.finish_and_clear();
+        let simulated = result.with_context(|| format!("validation case {}", c.name))?;
+        let wall = started.elapsed().as_secs_f64();
+        sections.push_str(&format!(
+            "<h2>{}</h2>\n<p>{}</p>\n<p><em>Assumptions:</em> {}</p>\n",
+            c.name, c.title, c.assumptions
+        ));
+        for (k, comparison) in c.comparisons.iter().enumerate() {
+            let data = slosh::validate::read_data(comparison.data);
+            let (rms, points) = slosh::validate::rms_error(&data, &simulated.curves[k]);
+            let stem = out.join(format!("{}_{}", c.name, comparison.name));
+            slosh::report::draw_comparison(
+                &stem,
+                &format!("{}: {}", c.name, comparison.name),
+                comparison.labels,
+                &simulated.curves[k],
+                &data,
+            )?;
+            csv.push_str(&format!(
+                "{},{},{},rms_{},{:.5},{},{:.1}\n",
+                c.name,
+                comparison.name,
+                comparison.data_file,
+                comparison.labels.1.replace(',', ";"),
+                rms,
+                points,
+                wall
+            ));
+            html.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td><td>{:.4} ({})</td><td>{}</td></tr>\n",
+                c.name, comparison.name, rms, comparison.labels.1, points
+            ));
+            let image = format!("{}_{}.png", c.name, comparison.name);
+            sections.push_str(&format!("<p><img src=\"{image}\" alt=\"{image}\"></p>\n"));
+            println!(
+                "{:<22} {:<10} RMS error {:.4} ({}) over {} points [{:.1} s]",
+                c.name, comparison.name, rms, comparison.labels.1, points, wall
+            );
+        }
+    }
+    html.push_str("</table>\n");
+    html.push_str(&sections);
+    html.push_str("</body></html>\n");
+    std::fs::write(out.join("validation.csv"), csv)?;
+    std::fs::write(out.join("index.html"), html)?;
+    println!("report: {}", out.join("index.html").display());
     Ok(())
 }

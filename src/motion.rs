@@ -159,10 +159,12 @@ impl MotionTable {
                     table.angle.push(v[3].to_radians());
                 }
                 _ if table.times.is_empty() && number == 0 => {}
-                _ => return Err(format!(
+                _ => {
+                    return Err(format!(
                     "line {}: expected four finite numbers `t_s,x_m,y_m,angle_deg`, found `{line}`",
                     number + 1
-                )),
+                ))
+                }
             }
         }
         if table.times.len() < 2 {
@@ -260,13 +262,27 @@ impl TankMotion {
         }
     }
 
-    /// Pose at time `t` (s), with exact (analytic) velocities for the harmonic part.
+    /// Pose at time `t` (s), with exact (analytic) velocities for the harmonic part. Before the
+    /// start (t ≤ 0) the tank rests where the motion starts, e.g. at x = A for a sway A cos ωt.
     pub fn pose(&self, t: Real) -> Pose {
-        let mut pose = Pose::tilted(self.heel);
         if t <= 0.0 {
-            return pose;
+            let start = self.pose_after_start(0.0);
+            return Pose {
+                angular_velocity: 0.0,
+                velocity: [0.0, 0.0],
+                ..start
+            };
         }
-        let (s, ds) = self.ramp(t);
+        self.pose_after_start(t)
+    }
+
+    fn pose_after_start(&self, t: Real) -> Pose {
+        let mut pose = Pose::tilted(self.heel);
+        let (s, ds) = if self.ramp_duration > 0.0 {
+            self.ramp(t)
+        } else {
+            (1.0, 0.0)
+        };
         for c in &self.components {
             if c.omega == 0.0 || c.amplitude == 0.0 {
                 continue;

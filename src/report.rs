@@ -110,6 +110,8 @@ struct Chart<'a> {
     line: Option<(&'a str, Vec<(Real, Real)>)>,
     marks: Vec<(String, Real)>,
     equal_axes: bool,
+    /// Draw a marker at every SPH point (off for dense time series).
+    markers: bool,
 }
 
 fn range_of(values: impl Iterator<Item = Real>) -> (Real, Real) {
@@ -189,8 +191,13 @@ impl Figure for Chart<'_> {
                 BLUE.stroke_width(1),
             ))
             .map_err(|e| e.to_string())?;
+        let markers = if self.markers {
+            self.sph.as_slice()
+        } else {
+            &[]
+        };
         chart
-            .draw_series(self.sph.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))
+            .draw_series(markers.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))
             .map_err(|e| e.to_string())?
             .label("SPH (slosh)")
             .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.filled()));
@@ -259,6 +266,7 @@ pub fn draw_response_figures(
             line: Some(("quasi-static", quasi_static)),
             marks: marks.clone(),
             equal_axes: false,
+            markers: true,
         },
     )?;
     files.extend(chart_files(
@@ -272,6 +280,7 @@ pub fn draw_response_figures(
             line: None,
             marks,
             equal_axes: false,
+            markers: true,
         },
     )?);
     files.extend(chart_files(
@@ -295,9 +304,34 @@ pub fn draw_response_figures(
             line: None,
             marks: Vec::new(),
             equal_axes: true,
+            markers: true,
         },
     )?);
     Ok(files)
+}
+
+/// A simulated curve (line) next to measured points (triangles), as `stem`.png and .svg.
+pub fn draw_comparison(
+    stem: &Path,
+    title: &str,
+    labels: (&str, &str),
+    simulated: &[(Real, Real)],
+    measured: &[(Real, Real)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    chart_files(
+        stem,
+        &Chart {
+            title,
+            x_label: labels.0,
+            y_label: labels.1,
+            sph: simulated.to_vec(),
+            reference: measured.to_vec(),
+            line: None,
+            marks: Vec::new(),
+            equal_axes: false,
+            markers: false,
+        },
+    )
 }
 
 /// Colour of a value in [0, 1] on a blue-to-red scale.

@@ -254,6 +254,16 @@ impl Simulation {
         };
         let start = sim.motion.pose(sim.time);
         sim.boundary.place(&start);
+        // The lattice was laid out in the tank at its heel with the roll axis at the origin;
+        // carry it to where the motion starts (e.g. a sway A cos ωt starts at x = A).
+        let lattice_pose = Pose::tilted(case.motion.heel_deg.to_radians()).rotation();
+        let start_pose = start.rotation();
+        for k in 0..sim.fluid.len() {
+            let tank = lattice_pose.to_tank([sim.fluid.x[k], sim.fluid.y[k]]);
+            let [x, y] = start_pose.to_earth(tank);
+            sim.fluid.x[k] = x;
+            sim.fluid.y[k] = y;
+        }
         sim
     }
 

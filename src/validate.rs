@@ -1,0 +1,434 @@
+//! The validation suite: the solver next to digitised experiments (the `validation/` folder,
+//! embedded at build time), each case's geometry and motion taken from its SOURCE.md.
+
+use crate::case::{Case, GaugeSection, HarmonicSection, ProbeSection};
+use crate::motion::Dof;
+use crate::run::{run_motion, settle, Observer, RunError, Sample, Silent};
+use crate::solver::Simulation;
+use crate::{Real, GRAVITY};
+
+/// What a comparison measures in the simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Measured {
+    /// Surge-front position from the back (left) wall, divided by `scale` (m).
+    Front,
+    /// Probe `index` of the case, pressure divided by `scale` (Pa).
+    Probe(usize),
+    /// Gauge `index` of the case, elevation minus its value at t = 0, divided by `scale` (m).
+    Gauge(usize),
+}
+
+/// One measured curve compared with the simulation.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// Short name, e.g. `front` or `sensor1`.
+    pub name: &'static str,
+    /// The digitised data (CSV: time-like column, value column, one header line).
+    pub data: &'static str,
+    /// The data file, for the report.
+    pub data_file: &'static str,
+    /// The simulation quantity.
+    pub measured: Measured,
+    /// Divides the simulated quantity into the data's units.
+    pub scale: Real,
+    /// Multiplies simulated time into the data's time column.
+    pub time_scale: Real,
+    /// Axis labels: time column, value column.
+    pub labels: (&'static str, &'static str),
+}
+
+/// A validation case: a case to run, for how long, and what to compare.
+#[derive(Debug, Clone)]
+pub struct ValidationCase {
+    /// Name for `--case`.
+    pub name: &'static str,
+    /// One line on the experiment.
+    pub title: &'static str,
+    /// What SOURCE.md leaves out and what was assumed instead.
+    pub assumptions: &'static str,
+    /// The case (at the suite's resolution).
+    pub case: Case,
+    /// Simulated time (s).
+    pub duration: Real,
+    /// The comparisons.
+    pub comparisons: Vec<Comparison>,
+}
+
+macro_rules! data {
+    ($file:literal) => {
+        (include_str!(concat!("../validation/", $file)), $file)
+    };
+}
+
+/// A dam-break case: a column `width` × `height` at the left wall of an open tank of length
+/// `length`, released at t = 0 (no settling), sound speed ten times the largest velocity
+/// √(2 g height), `columns` particles across the column.
+fn dam_break(length: Real, width: Real, height: Real, columns: Real, tank_height: Real) -> Case {
+    let mut case = Case::paper();
+    let dp = width / columns;
+    case.tank.breadth = length;
+    case.tank.height = tank_height;
+    case.tank.width = 1.0;
+    case.tank.bottom_above_axis = 0.0;
+    case.tank.open_top = true;
+    case.liquid.depth = height;
+    case.liquid.regions = Some(vec![[0.0, 0.0, width, height]]);
+    case.sph.particle_spacing = dp;
+    case.sph.boundary_spacing = dp;
+    case.sph.sound_speed = 10.0 * (2.0 * GRAVITY * height).sqrt();
+    case.motion.roll_amplitude_deg = 0.0;
+    case.run.settling_time = 0.0;
+    case
+}
+
+/// Sloshing-tank base case: tank `breadth` × `height`, `depth` of water, `rows` particle rows.
+fn sloshing(breadth: Real, height: Real, depth: Real, rows: Real) -> Case {
+    let mut case = Case::paper();
+    case.tank.breadth = breadth;
+    case.tank.height = height;
+    case.tank.width = 1.0;
+    case.tank.bottom_above_axis = 0.0;
+    case.liquid.depth = depth;
+    case.sph.particle_spacing = depth / rows;
+    case.sph.boundary_spacing = depth / rows;
+    case.sph.sound_speed = (10.0 * (2.0 * GRAVITY * depth).sqrt()).max(25.0);
+    case.motion.roll_amplitude_deg = 0.0;
+    case.run.settling_time = 1.0;
+    case
+}
+
+/// Every case of the suite, at a resolution that fits a laptop.
+pub fn suite() -> Vec<ValidationCase> {
+    let inch = 0.0254;
+    let mut cases = Vec::new();
+    for (name, a, file) in [
+        (
+            "martin_moyce_2.25in",
+            2.25 * inch,
+            data!("pysph-dambreak/martin_moyce_1952_a2.25in.csv"),
+        ),
+        (
+            "martin_moyce_1.125in",
+            1.125 * inch,
+            data!("pysph-dambreak/martin_moyce_1952_a1.125in.csv"),
+        ),
+    ] {
+        cases.push(ValidationCase {
+            name,
+            title: "Dam break, surge front: Martin & Moyce 1952 (column a wide, 2a high)",
+            assumptions: "SOURCE.md gives the column (a, height 2a) but no tank: an open tank 16a long and 3a high is used, long enough for the front to reach the last measured Z/a.",
+            case: dam_break(16.0 * a, a, 2.0 * a, 20.0, 3.0 * a),
+            duration: 9.5 / (2.0 * GRAVITY / a).sqrt(),
+            comparisons: vec![Comparison {
+                name: "front",
+                data: file.0,
+                data_file: file.1,
+                measured: Measured::Front,
+                scale: a,
+                time_scale: (2.0 * GRAVITY / a).sqrt(),
+                labels: ("T = t √(2g/a)", "Z/a"),
+            }],
+        });
+    }
+    let l = 0.146;
+    let ko = data!("pysph-dambreak/koshizuka_oka_1996_experiment.csv");
+    cases.push(ValidationCase {
+        name: "koshizuka_oka",
+        title: "Dam break, surge front: Koshizuka & Oka 1996 (column L wide, 2L high)",
+        assumptions: "SOURCE.md gives the data in units of the column width L but not L: L = 0.146 m is assumed (any L gives the same dimensionless front in inviscid flow); open tank 5L long, 3L high.",
+        case: dam_break(5.0 * l, l, 2.0 * l, 20.0, 3.0 * l),
+        duration: 3.2 / (2.0 * GRAVITY / l).sqrt(),
+        comparisons: vec![Comparison {
+            name: "front",
+            data: ko.0,
+            data_file: ko.1,
+            measured: Measured::Front,
+            scale: l,
+            time_scale: (2.0 * GRAVITY / l).sqrt(),
+            labels: ("T = t √(2g/L)", "Z/L"),
+        }],
+    });
+    let h = 0.3;
+    let mut lobovsky = dam_break(1.61, 0.6, h, 60.0, 0.6);
+    // The paper's f = 0.01 c_s² cannot stop the impact jet (about twice √(2gH)) within the
+    // kernel range 2h: particles reach the wall and Δt_3 collapses. 4× stops it in 0.75h.
+    lobovsky.sph.boundary_force_coefficient = 0.04;
+    lobovsky.probes = [("sensor1", 0.003), ("sensor3", 0.030), ("sensor4", 0.080)]
+        .iter()
+        .map(|(name, z)| ProbeSection {
+            name: name.to_string(),
+            x: 0.5 * 1.61,
+            y: *z,
+        })
+        .collect();
+    let sensors = [
+        data!("pysph-dambreak/lobovsky_2014_H300_sensor1_z3mm.csv"),
+        data!("pysph-dambreak/lobovsky_2014_H300_sensor3_z30mm.csv"),
+        data!("pysph-dambreak/lobovsky_2014_H300_sensor4_z80mm.csv"),
+    ];
+    cases.push(ValidationCase {
+        name: "lobovsky",
+        title: "Dam break, downstream-wall pressure: Lobovsky et al. 2014 (H = 300 mm, column 600 mm)",
+        assumptions: "SOURCE.md gives no tank height: 0.6 m, open top. Which Lobovsky record was digitised (single or median) is not stated. Pressures are Shepard-interpolated at the wall points.",
+        case: lobovsky,
+        duration: 7.0 / (GRAVITY / h).sqrt(),
+        comparisons: ["sensor1", "sensor3", "sensor4"]
+            .iter()
+            .zip(sensors)
+            .enumerate()
+            .map(|(k, (name, file))| Comparison {
+                name,
+                data: file.0,
+                data_file: file.1,
+                measured: Measured::Probe(k),
+                scale: 1000.0 * GRAVITY * h,
+                time_scale: (GRAVITY / h).sqrt(),
+                labels: ("t √(g/H)", "p/(ρ g H)"),
+            })
+            .collect(),
+    });
+    let hb = 0.3;
+    let mut buchner = dam_break(5.366 * hb, 2.0 * hb, hb, 60.0, 2.0 * hb);
+    buchner.sph.boundary_force_coefficient = 0.04;
+    buchner.probes = vec![ProbeSection {
+        name: "wall".into(),
+        x: 0.5 * 5.366 * hb,
+        y: 0.2 * hb,
+    }];
+    let bu = data!("pysph-dambreak/buchner_2002_pressure.csv");
+    cases.push(ValidationCase {
+        name: "buchner",
+        title: "Dam break, far-wall pressure at 0.2H: Buchner 2002 (column 2H wide, H high)",
+        assumptions: "SOURCE.md gives the geometry in units of H but not H: H = 0.3 m is assumed (Froude scaling); tank height 2H, open top. The boundary force coefficient is 0.04 (not the paper's 0.01) so that the walls stop the impact jet.",
+        case: buchner,
+        duration: 7.4 / (GRAVITY / hb).sqrt(),
+        comparisons: vec![Comparison {
+            name: "wall",
+            data: bu.0,
+            data_file: bu.1,
+            measured: Measured::Probe(0),
+            scale: 1000.0 * GRAVITY * hb,
+            time_scale: (GRAVITY / hb).sqrt(),
+            labels: ("t √(g/H)", "p/(ρ g H)"),
+        }],
+    });
+    // Faltinsen et al. 2000, fig. 7: sway x = A cos(2πt/T) = A sin(ωt + 90°).
+    let mut faltinsen = sloshing(1.73, 1.15, 0.6, 20.0);
+    let omega = 2.0 * std::f64::consts::PI / 1.3;
+    faltinsen.motion.harmonic = vec![HarmonicSection {
+        dof: Dof::Sway,
+        amplitude: 0.032,
+        omega,
+        phase_deg: 90.0,
+    }];
+    faltinsen.motion.omega = omega;
+    faltinsen.gauges = vec![GaugeSection {
+        name: "left".into(),
+        x: -0.5 * 1.73 + 0.05,
+    }];
+    let fa = data!("pysph-sloshing/faltinsen_2000_fig7_elevation.csv");
+    cases.push(ValidationCase {
+        name: "faltinsen",
+        title: "Sway sloshing, elevation 0.05 m from the left wall: Faltinsen et al. 2000, fig. 7",
+        assumptions: "The sway x = A cos(2πt/T) starts abruptly at t = 0 from rest, as the PySPH script does; the elevation is the gauge's reading minus its still-water reading.",
+        case: faltinsen,
+        duration: 10.0,
+        comparisons: vec![Comparison {
+            name: "elevation",
+            data: fa.0,
+            data_file: fa.1,
+            measured: Measured::Gauge(0),
+            scale: 1.0,
+            time_scale: 1.0,
+            labels: ("t (s)", "η (m)"),
+        }],
+    });
+    // Bouscasse et al. 2013, series 5: L = 1 m, h = 0.03 L, sway 2.333 h at 1.231 ω_1.
+    let depth = 0.03;
+    let mut bouscasse = sloshing(1.0, 0.3, depth, 6.0);
+    let omega_1 = crate::geometry::sloshing_frequency(1, 1.0, depth);
+    bouscasse.motion.harmonic = vec![HarmonicSection {
+        dof: Dof::Sway,
+        amplitude: 2.333 * depth,
+        omega: 1.231 * omega_1,
+        phase_deg: 0.0,
+    }];
+    bouscasse.motion.omega = 1.231 * omega_1;
+    bouscasse.gauges = vec![GaugeSection {
+        name: "left".into(),
+        x: -0.5 + 0.05,
+    }];
+    let bo = data!("pysph-sloshing/bouscasse_2013_series5_elevation.csv");
+    cases.push(ValidationCase {
+        name: "bouscasse",
+        title: "Shallow-water sway sloshing (h/L = 0.03), elevation 0.05 m from the left wall: Bouscasse et al. 2013, series 5",
+        assumptions: "SOURCE.md gives no tank height (0.3 m used, closed) and no phase of the sway (sin ωt from rest assumed); the data cover 8.5-11 s only.",
+        case: bouscasse,
+        duration: 11.0,
+        comparisons: vec![Comparison {
+            name: "elevation",
+            data: bo.0,
+            data_file: bo.1,
+            measured: Measured::Gauge(0),
+            scale: 1.0,
+            time_scale: 1.0,
+            labels: ("t (s)", "η (m)"),
+        }],
+    });
+    // Akyildiz & Unal 2006: pitch 4° at 2 rad/s, 75% of 0.62 m.
+    let mut akyildiz = sloshing(0.92, 0.62, 0.75 * 0.62, 15.0);
+    akyildiz.tank.bottom_above_axis = -0.31;
+    akyildiz.motion.roll_amplitude_deg = 4.0;
+    akyildiz.motion.omega = 2.0;
+    akyildiz.probes = vec![
+        ProbeSection {
+            name: "probe2".into(),
+            x: -0.46,
+            y: -0.31 + 0.17,
+        },
+        ProbeSection {
+            name: "probe8".into(),
+            x: 0.46,
+            y: -0.31 + 0.45,
+        },
+    ];
+    let p2 = data!("pysph-sloshing/akyildiz_unal_2006_fig5_probe2.csv");
+    let p8 = data!("pysph-sloshing/akyildiz_unal_2006_fig5_probe8.csv");
+    cases.push(ValidationCase {
+        name: "akyildiz_unal",
+        title: "Pitch sloshing, wall pressure: Akyildiz & Unal 2006, fig. 5 (4°, 2 rad/s, 75% fill)",
+        assumptions: "SOURCE.md does not say where points 1 and 3 are nor where the pitch axis is: point 1 is taken at the bottom of the left wall, point 3 at the bottom of the right wall, the axis at the tank's centre; the motion starts from rest without a ramp.",
+        case: akyildiz,
+        duration: 10.0,
+        comparisons: [("probe2", p2), ("probe8", p8)]
+            .into_iter()
+            .enumerate()
+            .map(|(k, (name, file))| Comparison {
+                name,
+                data: file.0,
+                data_file: file.1,
+                measured: Measured::Probe(k),
+                scale: 1000.0,
+                time_scale: 1.0,
+                labels: ("t (s)", "p (kPa)"),
+            })
+            .collect(),
+    });
+    for c in &mut cases {
+        // One whole "period" covering the run: the suite does not take first harmonics.
+        if c.case.motion.roll_amplitude_deg == 0.0 && c.case.motion.harmonic.is_empty() {
+            c.case.motion.omega = 2.0 * std::f64::consts::PI / c.duration;
+        }
+        c.case.motion.ramp_periods = 0.0;
+        c.case.motion.transient_periods = 0.0;
+        c.case.motion.periods = c.duration * c.case.motion.omega / (2.0 * std::f64::consts::PI);
+        c.case.run.probe_interval = 1e-3;
+    }
+    cases
+}
+
+/// Parses a two-column data CSV with one header line.
+pub fn read_data(text: &str) -> Vec<(Real, Real)> {
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let mut it = l.split(',').map(|v| v.trim().parse::<Real>());
+            match (it.next(), it.next()) {
+                (Some(Ok(a)), Some(Ok(b))) => Some((a, b)),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+/// The simulated curves of one case, in the data's units: one (time, value) list per comparison.
+#[derive(Debug, Clone, Default)]
+pub struct Simulated {
+    /// Per comparison, (scaled time, scaled value) samples.
+    pub curves: Vec<Vec<(Real, Real)>>,
+}
+
+struct Recorder<'a> {
+    validation: &'a ValidationCase,
+    next: Real,
+    gauge_zero: Vec<Option<Real>>,
+    curves: Vec<Vec<(Real, Real)>>,
+}
+
+impl Observer for Recorder<'_> {
+    fn step(&mut self, _: &Sample, simulation: &Simulation) -> std::io::Result<()> {
+        let t = simulation.time();
+        if t + 1e-12 < self.next {
+            return Ok(());
+        }
+        self.next += self.validation.case.run.probe_interval;
+        let case = &self.validation.case;
+        for (k, c) in self.validation.comparisons.iter().enumerate() {
+            let value = match c.measured {
+                Measured::Front => {
+                    let pose = simulation.pose_at(t);
+                    let f = &simulation.fluid;
+                    let front = (0..f.len())
+                        .map(|i| pose.to_tank([f.x[i], f.y[i]])[0])
+                        .fold(Real::NEG_INFINITY, Real::max);
+                    front + 0.5 * case.tank.breadth
+                }
+                Measured::Probe(i) => {
+                    let p = &case.probes[i];
+                    crate::probes::probe_pressure(simulation, [p.x, p.y])
+                }
+                Measured::Gauge(i) => {
+                    let reading =
+                        crate::probes::gauge_elevation(simulation, case, case.gauges[i].x);
+                    let zero = *self.gauge_zero[i].get_or_insert(reading);
+                    reading - zero
+                }
+            };
+            // A dry probe reads zero pressure.
+            let value = if value.is_nan() { 0.0 } else { value };
+            self.curves[k].push((t * c.time_scale, value / c.scale));
+        }
+        Ok(())
+    }
+}
+
+/// Runs one validation case and returns its curves.
+pub fn run_validation(validation: &ValidationCase) -> Result<Simulated, RunError> {
+    let mut simulation = Simulation::new(&validation.case);
+    settle(&mut simulation, 0.0, &mut Silent)?;
+    let mut recorder = Recorder {
+        validation,
+        next: 0.0,
+        gauge_zero: vec![None; validation.case.gauges.len()],
+        curves: vec![Vec::new(); validation.comparisons.len()],
+    };
+    run_motion(simulation, &validation.case, &mut recorder)?;
+    Ok(Simulated {
+        curves: recorder.curves,
+    })
+}
+
+/// RMS difference between the data and the simulated curve (interpolated linearly at the
+/// data's times), over the data points inside the simulated time; and how many there were.
+pub fn rms_error(data: &[(Real, Real)], simulated: &[(Real, Real)]) -> (Real, usize) {
+    if simulated.len() < 2 {
+        return (Real::NAN, 0);
+    }
+    let times: Vec<Real> = simulated.iter().map(|p| p.0).collect();
+    let values: Vec<Real> = simulated.iter().map(|p| p.1).collect();
+    let (t0, t1) = (times[0], times[times.len() - 1]);
+    let mut sum = 0.0;
+    let mut count = 0;
+    for &(t, value) in data.iter().filter(|(t, _)| *t >= t0 && *t <= t1) {
+        let k = times.partition_point(|&s| s <= t).clamp(1, times.len() - 1);
+        let w = (t - times[k - 1]) / (times[k] - times[k - 1]).max(Real::MIN_POSITIVE);
+        let sim = values[k - 1] + w.clamp(0.0, 1.0) * (values[k] - values[k - 1]);
+        sum += (sim - value).powi(2);
+        count += 1;
+    }
+    if count == 0 {
+        (Real::NAN, 0)
+    } else {
+        ((sum / count as Real).sqrt(), count)
+    }
+}
