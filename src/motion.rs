@@ -378,8 +378,9 @@ mod tests {
         for k in 1..590 {
             let t = k as Real * 0.0101;
             let (a, b) = (harmonic.pose(t), tabulated.pose(t));
-            // Linear interpolation error ≤ dt²/8·max|x''| ≈ 1.25e-7·(ω² a ≈ 0.7): below 1e-7 m.
-            assert!((a.angle - b.angle).abs() < 1e-7, "t = {t}");
+            // Linear interpolation error ≤ dt²/8·max|x''|: for the ramped roll |θ''| reaches
+            // θa(s'' + 2s'ω + ω²) ≈ 1.3 rad/s², so 1.6e-7 rad; sway and heave stay below 1e-7 m.
+            assert!((a.angle - b.angle).abs() < 2e-7, "t = {t}");
             assert!((a.offset[0] - b.offset[0]).abs() < 1e-7, "t = {t}");
             assert!((a.offset[1] - b.offset[1]).abs() < 1e-7, "t = {t}");
             // Segment slopes approximate the velocity to dt·max|x''|/2.
