@@ -373,47 +373,57 @@ pub fn signal_columns(text: &str) -> SignalColumns {
     }
 }
 
-/// Reads a signal CSV (one optional header line, `#` comments allowed), taking time, angle and
-/// moment from `columns`.
-pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String> {
-    let mut signal = Signal::default();
-    let mut header_seen = false;
+/// Reads the numbers in `columns` (from 0) of every row of a CSV: blank lines and `#` comments
+/// are skipped, a first row that is not numeric is taken as the header. `what` names the
+/// columns in error messages, which give the line number.
+pub fn read_number_rows(
+    text: &str,
+    columns: &[usize],
+    what: &str,
+) -> Result<Vec<Vec<Real>>, String> {
+    let mut rows: Vec<Vec<Real>> = Vec::new();
+    let mut first = true;
     for (number, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let parsed: Result<Vec<Real>, _> = columns
+        let parsed: Option<Vec<Real>> = columns
             .iter()
-            .map(|&c| {
-                fields
-                    .get(c)
-                    .ok_or(())
-                    .and_then(|f| f.parse().map_err(|_| ()))
-            })
+            .map(|&c| fields.get(c).and_then(|f| f.parse::<Real>().ok()))
             .collect();
         match parsed {
-            Ok(values) if values.len() == 3 => {
+            Some(values) => {
                 if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
                     return Err(format!("line {}: value {bad} is not finite", number + 1));
                 }
-                signal.times.push(values[0]);
-                signal.angles.push(values[1]);
-                signal.moments.push(values[2]);
+                rows.push(values);
             }
-            _ if !header_seen && signal.times.is_empty() => header_seen = true,
-            _ => {
+            None if first => {}
+            None => {
                 return Err(format!(
-                "line {}: expected numbers in columns {:?} (time, angle, moment), found `{line}`",
-                number + 1,
-                columns.map(|c| c + 1)
-            ))
+                    "line {}: expected numbers in columns {:?} ({what}), found `{line}`",
+                    number + 1,
+                    columns.iter().map(|c| c + 1).collect::<Vec<_>>()
+                ))
             }
         }
+        first = false;
     }
-    if signal.times.len() < 2 {
+    Ok(rows)
+}
+
+/// Reads a signal CSV (one optional header line, `#` comments allowed), taking time, angle and
+/// moment from `columns`.
+pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String> {
+    let rows = read_number_rows(text, &columns, "time, angle, moment")?;
+    if rows.len() < 2 {
         return Err("the signal has fewer than two samples".into());
     }
-    Ok(signal)
+    Ok(Signal {
+        times: rows.iter().map(|r| r[0]).collect(),
+        angles: rows.iter().map(|r| r[1]).collect(),
+        moments: rows.iter().map(|r| r[2]).collect(),
+    })
 }

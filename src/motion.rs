@@ -134,38 +134,22 @@ pub struct MotionTable {
 impl MotionTable {
     /// Parses a CSV of `t_s,x_m,y_m,angle_deg` (header line and `#` comments allowed).
     pub fn from_csv(text: &str) -> Result<Self, String> {
+        let rows = crate::io::read_number_rows(text, &[0, 1, 2, 3], "t_s, x_m, y_m, angle_deg")?;
         let mut table = MotionTable::default();
-        for (number, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let values: Result<Vec<Real>, _> =
-                line.split(',').map(|v| v.trim().parse::<Real>()).collect();
-            match values {
-                Ok(v) if v.len() == 4 && v.iter().all(|x| x.is_finite()) => {
-                    if let Some(&last) = table.times.last() {
-                        if v[0] <= last {
-                            return Err(format!(
-                                "line {}: time {} does not increase (previous {last})",
-                                number + 1,
-                                v[0]
-                            ));
-                        }
-                    }
-                    table.times.push(v[0]);
-                    table.x.push(v[1]);
-                    table.y.push(v[2]);
-                    table.angle.push(v[3].to_radians());
-                }
-                _ if table.times.is_empty() && number == 0 => {}
-                _ => {
+        for (k, row) in rows.iter().enumerate() {
+            if let Some(&last) = table.times.last() {
+                if row[0] <= last {
                     return Err(format!(
-                    "line {}: expected four finite numbers `t_s,x_m,y_m,angle_deg`, found `{line}`",
-                    number + 1
-                ))
+                        "row {}: time {} does not increase (previous {last})",
+                        k + 1,
+                        row[0]
+                    ));
                 }
             }
+            table.times.push(row[0]);
+            table.x.push(row[1]);
+            table.y.push(row[2]);
+            table.angle.push(row[3].to_radians());
         }
         if table.times.len() < 2 {
             return Err("the motion table needs at least two rows".into());
@@ -408,7 +392,7 @@ mod tests {
     fn motion_table_refuses_bad_rows() {
         assert!(MotionTable::from_csv("t,x,y,a\n0,0,0,0\n1,0,0,1\n").is_ok());
         let err = MotionTable::from_csv("t,x,y,a\n0,0,0,0\n0,0,0,1\n").unwrap_err();
-        assert!(err.contains("line 3"), "{err}");
+        assert!(err.contains("row 2"), "{err}");
         assert!(MotionTable::from_csv("0,0,0,nan\n1,0,0,0\n").is_err());
     }
 }

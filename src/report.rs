@@ -20,28 +20,10 @@ pub struct Reference {
 impl Reference {
     /// Parses a CSV of `omega,amplitude,phase` (header line and `#` comments allowed).
     pub fn from_csv(text: &str) -> Result<Self, String> {
-        let mut points = Vec::new();
-        for (number, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let values: Result<Vec<Real>, _> =
-                line.split(',').take(3).map(|v| v.trim().parse()).collect();
-            match values {
-                Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => {
-                    points.push([v[0], v[1], v[2]])
-                }
-                _ if points.is_empty() && number == 0 => {}
-                _ => {
-                    return Err(format!(
-                        "line {}: expected `omega,amplitude,phase` numbers, found `{line}`",
-                        number + 1
-                    ))
-                }
-            }
-        }
-        Ok(Self { points })
+        let rows = crate::io::read_number_rows(text, &[0, 1, 2], "omega, amplitude, phase")?;
+        Ok(Self {
+            points: rows.iter().map(|r| [r[0], r[1], r[2]]).collect(),
+        })
     }
 }
 

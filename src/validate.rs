@@ -81,6 +81,38 @@ fn dam_break(length: Real, width: Real, height: Real, columns: Real, tank_height
     case
 }
 
+/// A surge-front case: a column `width` wide and twice as high in an open tank `length_factor`
+/// widths long, run to the dimensionless time `duration` = t √(2g/width).
+#[allow(clippy::too_many_arguments)]
+fn front_case(
+    name: &'static str,
+    title: &'static str,
+    assumptions: &'static str,
+    width: Real,
+    length_factor: Real,
+    duration: Real,
+    file: (&'static str, &'static str),
+    labels: (&'static str, &'static str),
+) -> ValidationCase {
+    let time_scale = (2.0 * GRAVITY / width).sqrt();
+    ValidationCase {
+        name,
+        title,
+        assumptions,
+        case: dam_break(length_factor * width, width, 2.0 * width, 20.0, 3.0 * width),
+        duration: duration / time_scale,
+        comparisons: vec![Comparison {
+            name: "front",
+            data: file.0,
+            data_file: file.1,
+            measured: Measured::Front,
+            scale: width,
+            time_scale,
+            labels,
+        }],
+    }
+}
+
 /// Sloshing-tank base case: tank `breadth` × `height`, `depth` of water, `rows` particle rows.
 fn sloshing(breadth: Real, height: Real, depth: Real, rows: Real) -> Case {
     let mut case = Case::paper();
@@ -100,54 +132,38 @@ fn sloshing(breadth: Real, height: Real, depth: Real, rows: Real) -> Case {
 /// Every case of the suite, at a resolution that fits a laptop.
 pub fn suite() -> Vec<ValidationCase> {
     let inch = 0.0254;
-    let mut cases = Vec::new();
-    for (name, a, file) in [
-        (
+    let mut cases = vec![
+        front_case(
             "martin_moyce_2.25in",
+            "Dam break, surge front: Martin & Moyce 1952 (column a wide, 2a high)",
+            "SOURCE.md gives the column (a, height 2a) but no tank: an open tank 16a long and 3a high is used, long enough for the front to reach the last measured Z/a.",
             2.25 * inch,
+            16.0,
+            9.5,
             data!("pysph-dambreak/martin_moyce_1952_a2.25in.csv"),
+            ("T = t √(2g/a)", "Z/a"),
         ),
-        (
+        front_case(
             "martin_moyce_1.125in",
+            "Dam break, surge front: Martin & Moyce 1952 (column a wide, 2a high)",
+            "SOURCE.md gives the column (a, height 2a) but no tank: an open tank 16a long and 3a high is used, long enough for the front to reach the last measured Z/a.",
             1.125 * inch,
+            16.0,
+            9.5,
             data!("pysph-dambreak/martin_moyce_1952_a1.125in.csv"),
+            ("T = t √(2g/a)", "Z/a"),
         ),
-    ] {
-        cases.push(ValidationCase {
-            name,
-            title: "Dam break, surge front: Martin & Moyce 1952 (column a wide, 2a high)",
-            assumptions: "SOURCE.md gives the column (a, height 2a) but no tank: an open tank 16a long and 3a high is used, long enough for the front to reach the last measured Z/a.",
-            case: dam_break(16.0 * a, a, 2.0 * a, 20.0, 3.0 * a),
-            duration: 9.5 / (2.0 * GRAVITY / a).sqrt(),
-            comparisons: vec![Comparison {
-                name: "front",
-                data: file.0,
-                data_file: file.1,
-                measured: Measured::Front,
-                scale: a,
-                time_scale: (2.0 * GRAVITY / a).sqrt(),
-                labels: ("T = t √(2g/a)", "Z/a"),
-            }],
-        });
-    }
-    let l = 0.146;
-    let ko = data!("pysph-dambreak/koshizuka_oka_1996_experiment.csv");
-    cases.push(ValidationCase {
-        name: "koshizuka_oka",
-        title: "Dam break, surge front: Koshizuka & Oka 1996 (column L wide, 2L high)",
-        assumptions: "SOURCE.md gives the data in units of the column width L but not L: L = 0.146 m is assumed (any L gives the same dimensionless front in inviscid flow); open tank 5L long, 3L high.",
-        case: dam_break(5.0 * l, l, 2.0 * l, 20.0, 3.0 * l),
-        duration: 3.2 / (2.0 * GRAVITY / l).sqrt(),
-        comparisons: vec![Comparison {
-            name: "front",
-            data: ko.0,
-            data_file: ko.1,
-            measured: Measured::Front,
-            scale: l,
-            time_scale: (2.0 * GRAVITY / l).sqrt(),
-            labels: ("T = t √(2g/L)", "Z/L"),
-        }],
-    });
+        front_case(
+            "koshizuka_oka",
+            "Dam break, surge front: Koshizuka & Oka 1996 (column L wide, 2L high)",
+            "SOURCE.md gives the data in units of the column width L but not L: L = 0.146 m is assumed (any L gives the same dimensionless front in inviscid flow); open tank 5L long, 3L high.",
+            0.146,
+            5.0,
+            3.2,
+            data!("pysph-dambreak/koshizuka_oka_1996_experiment.csv"),
+            ("T = t √(2g/L)", "Z/L"),
+        ),
+    ];
     let h = 0.3;
     let mut lobovsky = dam_break(1.61, 0.6, h, 60.0, 0.6);
     // The paper's f = 0.01 c_s² cannot stop the impact jet (about twice √(2gH)) within the
@@ -327,17 +343,12 @@ pub fn suite() -> Vec<ValidationCase> {
     cases
 }
 
-/// Parses a two-column data CSV with one header line.
+/// Parses a two-column data CSV with one header line (the embedded data always parse).
 pub fn read_data(text: &str) -> Vec<(Real, Real)> {
-    text.lines()
-        .skip(1)
-        .filter_map(|l| {
-            let mut it = l.split(',').map(|v| v.trim().parse::<Real>());
-            match (it.next(), it.next()) {
-                (Some(Ok(a)), Some(Ok(b))) => Some((a, b)),
-                _ => None,
-            }
-        })
+    crate::io::read_number_rows(text, &[0, 1], "time, value")
+        .expect("embedded validation data are numeric")
+        .iter()
+        .map(|r| (r[0], r[1]))
         .collect()
 }
 
