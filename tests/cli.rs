@@ -1,16 +1,9 @@
 //! The `slosh` binary end to end: case, run, analyze, and its errors.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn slosh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_slosh"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .output()
-        .expect("slosh runs")
-}
+use common::{slosh, slosh_ok};
+use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("slosh-cli-{}-{name}", std::process::id()));
@@ -21,9 +14,7 @@ fn scratch(name: &str) -> PathBuf {
 
 /// The printed default case with some `key = value` lines replaced.
 fn case_file(dir: &Path, replacements: &[(&str, &str)]) -> PathBuf {
-    let out = slosh(&["case"]);
-    assert!(out.status.success());
-    let mut text = String::from_utf8(out.stdout).unwrap();
+    let mut text = slosh_ok(&["case"]);
     for (key, value) in replacements {
         let line = text
             .lines()
@@ -51,8 +42,7 @@ fn summary_value(text: &str, key: &str) -> f64 {
 
 #[test]
 fn printed_case_is_the_valid_default() {
-    let out = slosh(&["case"]);
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = slosh_ok(&["case"]);
     let case = slosh::case::Case::from_toml(&text).unwrap();
     assert_eq!(case, slosh::case::Case::paper());
 }
@@ -71,7 +61,7 @@ fn run_writes_outputs_and_analyze_agrees() {
         ],
     );
     let out_dir = dir.join("out");
-    let out = slosh(&[
+    let printed = slosh_ok(&[
         "run",
         case.to_str().unwrap(),
         "--omega",
@@ -83,12 +73,6 @@ fn run_writes_outputs_and_analyze_agrees() {
         "--vtk-every",
         "0.3",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let printed = String::from_utf8(out.stdout).unwrap();
     let summary = std::fs::read_to_string(out_dir.join("summary.toml")).unwrap();
     assert!(printed.contains("phase_lag_deg"));
     for file in [
@@ -119,7 +103,7 @@ fn run_writes_outputs_and_analyze_agrees() {
     assert_eq!(pvd.matches("<DataSet").count(), 6, "{pvd}");
     // The measured-signal analysis of the written series gives the run's own result: the same
     // function on the same samples, up to the 10 digits the CSV keeps.
-    let analyzed = slosh(&[
+    let analyzed = slosh_ok(&[
         "analyze",
         out_dir.join("timeseries.csv").to_str().unwrap(),
         "--omega",
@@ -127,12 +111,6 @@ fn run_writes_outputs_and_analyze_agrees() {
         "--transient-periods",
         "1",
     ]);
-    assert!(
-        analyzed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&analyzed.stderr)
-    );
-    let analyzed = String::from_utf8(analyzed.stdout).unwrap();
     let amplitude = summary_value(&summary, "moment_amplitude_per_width_Nm_per_m");
     let lag = summary_value(&summary, "phase_lag_deg");
     assert!((summary_value(&analyzed, "moment_amplitude") / amplitude - 1.0).abs() < 1e-5);
@@ -207,7 +185,7 @@ fn analyze_refuses_a_bad_signal() {
 fn bench_prints_a_well_formed_row() {
     let dir = scratch("bench");
     let csv = dir.join("bench.csv");
-    let out = slosh(&[
+    let table = slosh_ok(&[
         "bench",
         "--particles",
         "300",
@@ -218,12 +196,6 @@ fn bench_prints_a_well_formed_row() {
         "--csv",
         csv.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let table = String::from_utf8(out.stdout).unwrap();
     assert_eq!(table.lines().count(), 2, "{table}");
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();

@@ -136,28 +136,21 @@ fn report_rebuilds_every_figure() {
     let reference = dir.join("reference.input.csv");
     std::fs::write(&reference, "omega,amplitude,phase\n12,0.5,40\n14,0.4,60\n").unwrap();
     let out = dir.join("out");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
-        .args(["sweep", case_path.to_str().unwrap(), "--omegas", "12,14,16"])
-        .args(["--surface-omegas", "14", "--out", out.to_str().unwrap()])
-        .args(["--reference", reference.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::slosh_ok(&[
+        "sweep",
+        case_path.to_str().unwrap(),
+        "--omegas",
+        "12,14,16",
+        "--surface-omegas",
+        "14",
+        "--out",
+        out.to_str().unwrap(),
+        "--reference",
+        reference.to_str().unwrap(),
+    ]);
     let figures = out.join("figures");
     std::fs::remove_dir_all(&figures).unwrap();
-    let report = std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
-        .args(["report", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        report.status.success(),
-        "{}",
-        String::from_utf8_lossy(&report.stderr)
-    );
+    common::slosh_ok(&["report", out.to_str().unwrap()]);
     for name in [
         "amplitude",
         "phase_lag",

@@ -1,5 +1,7 @@
 //! The validation suite's dam break against Martin & Moyce, and the `slosh validate` report.
 
+mod common;
+
 use slosh::validate::{read_data, run_validation, suite};
 
 /// Linear interpolation of (t, value) samples at `t`.
@@ -40,21 +42,13 @@ fn dam_break_front_follows_martin_and_moyce() {
 fn validate_writes_a_report() {
     let out = std::env::temp_dir().join(format!("slosh-validate-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
-        .args([
-            "validate",
-            "--case",
-            "koshizuka_oka",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::slosh_ok(&[
+        "validate",
+        "--case",
+        "koshizuka_oka",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let csv = std::fs::read_to_string(out.join("validation.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows.len(), 2, "{csv}");

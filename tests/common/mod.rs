@@ -20,3 +20,24 @@ pub fn coarse_case() -> Case {
 pub fn max_speed(sim: &slosh::solver::Simulation) -> Real {
     slosh::run::max_speed(sim)
 }
+
+/// Runs the `slosh` binary with `args` (no backtraces in its messages).
+pub fn slosh(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE")
+        .output()
+        .expect("slosh runs")
+}
+
+/// Runs `slosh` with `args`, asserts success and returns its standard output.
+pub fn slosh_ok(args: &[&str]) -> String {
+    let out = slosh(args);
+    assert!(
+        out.status.success(),
+        "slosh {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
