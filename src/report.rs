@@ -196,6 +196,7 @@ impl Figure for Chart<'_> {
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
             .label_font((FONT, 15))
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
