@@ -211,3 +211,18 @@ fn bench_prints_a_well_formed_row() {
     assert!((row.steps as f64 * row.mean_dt / 0.005 - 1.0).abs() < 1e-4);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sweep_refuses_bad_frequency_lists() {
+    for (args, expected) in [
+        (&["sweep", "--range", "1:2"][..], "FROM:TO:COUNT"),
+        (&["sweep", "--range", "1:2:0"][..], "COUNT"),
+        (&["sweep", "--omegas", "1.0,-2.0"][..], "-2"),
+        (&["sweep", "--window-scale", "0"][..], "--window-scale"),
+    ] {
+        let out = slosh(args);
+        assert!(!out.status.success(), "{args:?} was accepted");
+        let message = String::from_utf8_lossy(&out.stderr);
+        assert!(message.contains(expected), "{args:?}: {message}");
+    }
+}
