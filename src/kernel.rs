@@ -15,6 +15,8 @@ pub struct CubicSpline {
     value_factor: Real,
     /// σ/h³, the factor in front of dW/dr.
     gradient_factor: Real,
+    /// 1/h, so that q = r/h is a multiplication in the pair loop.
+    inverse_smoothing_length: Real,
 }
 
 impl CubicSpline {
@@ -25,6 +27,7 @@ impl CubicSpline {
             smoothing_length: h,
             value_factor: SIGMA_2D / (h * h),
             gradient_factor: SIGMA_2D / (h * h * h),
+            inverse_smoothing_length: 1.0 / h,
         }
     }
 
@@ -69,11 +72,11 @@ impl CubicSpline {
     /// q < 1 test is unpredictable and a mispredicted branch costs more than the arithmetic.
     #[inline]
     pub fn derivative_over_distance(&self, distance: Real) -> Real {
-        let q = distance / self.smoothing_length;
+        let q = distance * self.inverse_smoothing_length;
         let outer_distance = (2.0 - q).max(0.0);
         let inner = -3.0 + 2.25 * q;
         let outer = -0.75 * outer_distance * outer_distance / q;
-        self.gradient_factor / self.smoothing_length * if q < 1.0 { inner } else { outer }
+        self.gradient_factor * self.inverse_smoothing_length * if q < 1.0 { inner } else { outer }
     }
 }
 
