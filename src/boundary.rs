@@ -80,6 +80,27 @@ impl BoundaryParticles {
         self.tank_x.is_empty()
     }
 
+    /// The repulsion of boundary particle `a` on a fluid particle at the earth point (x, y):
+    /// the acceleration along a's normal n (m/s²) and the normal distance r⊥ (m), or `None`
+    /// beyond the force's reach (|r⊥| ≥ 2h or r∥ ≥ Δp). eqs. (9)-(11).
+    #[inline]
+    pub fn repulsion(
+        &self,
+        force: &RepulsiveForce,
+        a: usize,
+        x: Real,
+        y: Real,
+    ) -> Option<(Real, Real)> {
+        let (rx, ry) = (x - self.x[a], y - self.y[a]);
+        let (nx, ny) = (self.nx[a], self.ny[a]);
+        let normal = rx * nx + ry * ny;
+        if normal <= -force.range() {
+            return None;
+        }
+        let acceleration = force.acceleration(normal, rx * ny - ry * nx, self.spacing[a]);
+        (acceleration != 0.0).then_some((acceleration, normal))
+    }
+
     /// Moves the particles rigidly to `pose` (earth positions and normals).
     pub fn place(&mut self, pose: &Pose) {
         let rotation = pose.rotation();

@@ -214,9 +214,4 @@ impl NeighborList {
     pub fn of(&self, i: usize) -> &[u32] {
         &self.indices[self.offsets[i]..self.offsets[i + 1]]
     }
-
-    /// Total number of entries (pairs).
-    pub fn pairs(&self) -> usize {
-        self.indices.len()
-    }
 }

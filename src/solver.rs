@@ -180,7 +180,6 @@ pub struct Simulation {
     fluid_neighbors: NeighborList,
     wall_neighbors: NeighborList,
     skin: Real,
-    list_rebuilds: u64,
     rates: Vec<Rates>,
     /// P/ρ² of each particle, the pressure term of eq. (5), computed once per evaluation.
     pressure_term: Vec<Real>,
@@ -242,7 +241,6 @@ impl Simulation {
             fluid_neighbors: NeighborList::default(),
             wall_neighbors: NeighborList::default(),
             skin: SKIN * h,
-            list_rebuilds: 0,
             rates: vec![Rates::default(); n],
             pressure_term: vec![0.0; n],
             start_x: vec![0.0; n],
@@ -602,16 +600,10 @@ impl Simulation {
         for i in 0..f.len() {
             for &a in self.wall_neighbors.of(i) {
                 let a = a as usize;
-                let (rx, ry) = (f.x[i] - b.x[a], f.y[i] - b.y[a]);
-                let normal = rx * b.nx[a] + ry * b.ny[a];
-                if normal.abs() >= self.physics.wall.range() {
+                let Some((acceleration, _)) = b.repulsion(&self.physics.wall, a, f.x[i], f.y[i])
+                else {
                     continue;
-                }
-                let tangential = rx * b.ny[a] - ry * b.nx[a];
-                let acceleration = self
-                    .physics
-                    .wall
-                    .acceleration(normal, tangential, b.spacing[a]);
+                };
                 // The reaction: the liquid pushes the wall along −n.
                 forces[a][0] -= f.mass[i] * acceleration * b.nx[a];
                 forces[a][1] -= f.mass[i] * acceleration * b.ny[a];
@@ -635,11 +627,6 @@ impl Simulation {
     /// The kernel.
     pub fn kernel(&self) -> &CubicSpline {
         &self.physics.kernel
-    }
-
-    /// Neighbour-list rebuilds so far.
-    pub fn list_rebuilds(&self) -> u64 {
-        self.list_rebuilds
     }
 
     /// Rebuilds the neighbour lists if a pair may have come within range since they were built
@@ -701,7 +688,6 @@ impl Simulation {
             target.clear();
             target.extend_from_slice(source);
         }
-        self.list_rebuilds += 1;
     }
 
     /// Places the walls for `pose`, updates the neighbour lists and pressures, and computes every
@@ -827,23 +813,12 @@ fn particle_rates(
     let m_i = fluid.mass[i];
     let mut reaction = BoundaryReaction::default();
     let mut nearest_wall = Real::INFINITY;
-    let range = physics.wall.range();
     for &a in wall_neighbors {
         let a = a as usize;
-        let rx = xi - boundary.x[a];
-        let ry = yi - boundary.y[a];
+        let Some((acceleration, normal)) = boundary.repulsion(&physics.wall, a, xi, yi) else {
+            continue;
+        };
         let (nx, ny) = (boundary.nx[a], boundary.ny[a]);
-        let normal = rx * nx + ry * ny;
-        if normal >= range || normal <= -range {
-            continue;
-        }
-        let tangential = rx * ny - ry * nx;
-        let acceleration = physics
-            .wall
-            .acceleration(normal, tangential, boundary.spacing[a]);
-        if acceleration == 0.0 {
-            continue;
-        }
         ax += acceleration * nx;
         ay += acceleration * ny;
         let (fx, fy) = (m_i * acceleration * nx, m_i * acceleration * ny);

@@ -16,11 +16,6 @@ pub fn coarse_case() -> Case {
     case
 }
 
-/// Largest particle speed (m/s).
-pub fn max_speed(sim: &slosh::solver::Simulation) -> Real {
-    slosh::run::max_speed(sim)
-}
-
 /// Runs the `slosh` binary with `args` (no backtraces in its messages).
 pub fn slosh(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
