@@ -2,7 +2,6 @@
 #![allow(dead_code)]
 
 use slosh::case::Case;
-use slosh::Real;
 
 /// The paper's tank and liquid at a coarse resolution (dp = 5 mm: 128 × 6 fluid particles), so
 /// that a second of simulated time takes seconds. Tolerances in the tests are argued from it.
