@@ -498,17 +498,8 @@ impl Simulation {
 
     /// Advances one step of at most `max_dt` seconds; reports the state at the step's start.
     pub fn step(&mut self, max_dt: Real) -> Result<StepReport, SimulationError> {
-        self.step_with_pose(max_dt, &|sim, t| sim.motion.pose(t))
-    }
-
-    /// As `step`, with the tank pose given by `pose_of(self, t)` instead of the case's motion.
-    pub fn step_with_pose(
-        &mut self,
-        max_dt: Real,
-        pose_of: &dyn Fn(&Simulation, Real) -> Pose,
-    ) -> Result<StepReport, SimulationError> {
         let t = self.time;
-        let pose = pose_of(self, t);
+        let pose = self.motion.pose(t);
         let (loads, nearest_wall) = self.evaluate(&pose, true);
         let limits = TimeStepLimits {
             gravity: self.gravity_step,
@@ -547,7 +538,7 @@ impl Simulation {
             self.fluid.vy[k] = self.start_vy[k] + half * r.ay;
             self.fluid.density[k] = self.start_density[k] + half * r.density_rate;
         }
-        let pose_half = pose_of(self, t + half);
+        let pose_half = self.motion.pose(t + half);
         self.evaluate(&pose_half, false);
         // Corrector at the half step with its own rates, then x^{n+1} = 2 x^{n+1/2} − x^n.
         for k in 0..n {
@@ -572,7 +563,7 @@ impl Simulation {
                 self.fluid.vy[k] *= factor;
             }
         }
-        let end_pose = pose_of(self, self.time);
+        let end_pose = self.motion.pose(self.time);
         self.check(&end_pose)?;
         Ok(StepReport {
             time: t,

@@ -5,7 +5,7 @@ mod common;
 
 use common::coarse_case;
 use slosh::geometry::sloshing_frequency;
-use slosh::motion::Pose;
+use slosh::motion::{MotionTable, TankMotion};
 use slosh::run::{max_speed, settle, Silent};
 use slosh::solver::Simulation;
 use slosh::{Real, GRAVITY};
@@ -104,23 +104,26 @@ fn free_sloshing_oscillates_at_the_first_linear_frequency() {
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
     // One period of 1° roll at ω_1, then the tank stops upright (θ = 0 at t = T) and holds.
     // The small angle keeps the wave linear: its height θ·B/2 ≈ 2.6 mm is 3% of the depth.
+    // As a motion table (held at its last row, θ = 0, after T), sampled every 0.1 ms.
     let amplitude = 1.0_f64.to_radians();
-    let pose_of = move |_: &Simulation, t: Real| {
-        if t <= 0.0 || t >= period {
-            Pose::UPRIGHT
-        } else {
-            Pose {
-                angle: amplitude * (omega_1 * t).sin(),
-                angular_velocity: amplitude * omega_1 * (omega_1 * t).cos(),
-                ..Pose::UPRIGHT
-            }
-        }
-    };
+    let mut table = MotionTable::default();
+    let samples = (period / 1e-4).ceil() as usize;
+    for k in 0..=samples {
+        let t = period * k as Real / samples as Real;
+        table.times.push(t);
+        table.x.push(0.0);
+        table.y.push(0.0);
+        table.angle.push(amplitude * (omega_1 * t).sin());
+    }
+    sim.set_motion(TankMotion {
+        table: Some(table),
+        ..TankMotion::default()
+    });
     // The free oscillation from the stop at T over two linear periods, every 20th step.
     let (mut times, mut moments) = (Vec::new(), Vec::new());
     let mut count = 0;
     while sim.time() < 3.0 * period {
-        let report = sim.step_with_pose(1.0, &pose_of).expect("valid");
+        let report = sim.step(1.0).expect("valid");
         count += 1;
         if report.time > period && count % 20 == 0 {
             times.push(report.time - period);
