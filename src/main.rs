@@ -445,6 +445,7 @@ fn sweep(
     // Every frequency's case must be valid too (e.g. its window).
     for &omega in &omegas {
         slosh::sweep::frequency_case(&case, omega, window_scale)
+            .0
             .validate()
             .with_context(|| format!("the case at ω = {omega} rad/s"))?;
     }

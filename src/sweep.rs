@@ -321,14 +321,15 @@ pub struct SweepOutcome {
     pub results: Vec<FrequencyResult>,
 }
 
-/// The case of one frequency of a sweep: the sweep case with ω and the policy's window.
-pub fn frequency_case(case: &Case, omega: Real, window_scale: Real) -> Case {
+/// The case of one frequency of a sweep: the sweep case with ω and the policy's window (also
+/// returned).
+pub fn frequency_case(case: &Case, omega: Real, window_scale: Real) -> (Case, MotionWindow) {
     let window = window_policy(omega, case.first_sloshing_frequency(), window_scale);
     let mut c = case.with_omega(omega);
     c.motion.ramp_periods = window.ramp_periods;
     c.motion.transient_periods = window.transient_periods;
     c.motion.periods = window.periods();
-    c
+    (c, window)
 }
 
 /// Keeps the particle state at the last θ = 0 up-crossing and the last θ maximum.
@@ -520,7 +521,7 @@ fn run_one(
     capture_surface: bool,
     observer: &dyn SweepObserver,
 ) -> Result<FrequencyResult, SweepError> {
-    let run_case = frequency_case(case, omega, window_scale);
+    let (run_case, window) = frequency_case(case, omega, window_scale);
     let end = run_case.motion.periods * run_case.period();
     observer.started(omega, end);
     let series_path = folder.series_path(omega);
@@ -562,7 +563,7 @@ fn run_one(
         in_phase_nm: r.in_phase() * run.width,
         counteracting_nm: r.counteracting() * run.width,
         quasi_static_amplitude_nm: quasi_static,
-        window: window_policy(omega, case.first_sloshing_frequency(), window_scale),
+        window,
         periods_analysed: r.window.periods,
         steps: run.steps,
         wall_seconds,
