@@ -24,6 +24,10 @@ pub struct BenchRow {
     pub wall_seconds: Real,
     /// Peak resident memory of the process (bytes), if the system reports it.
     pub peak_memory_bytes: Option<u64>,
+    /// Neighbour-list rebuilds in the timed part.
+    pub list_rebuilds: u64,
+    /// Listed fluid neighbours per fluid particle at the end (pairs out to 2h plus the skin).
+    pub neighbors_per_particle: Real,
 }
 
 impl BenchRow {
@@ -38,12 +42,12 @@ impl BenchRow {
     }
 
     /// CSV header matching `to_csv`.
-    pub const CSV_HEADER: &'static str = "fluid_particles,boundary_particles,threads,steps,mean_dt_s,wall_s,wall_s_per_sim_s,particle_steps_per_s,peak_memory_MiB";
+    pub const CSV_HEADER: &'static str = "fluid_particles,boundary_particles,threads,steps,mean_dt_s,wall_s,wall_s_per_sim_s,particle_steps_per_s,peak_memory_MiB,list_rebuilds,neighbors_per_particle";
 
     /// The row as CSV.
     pub fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{},{:.4e},{:.3},{:.3},{:.4e},{}",
+            "{},{},{},{},{:.4e},{:.3},{:.3},{:.4e},{},{},{:.2}",
             self.fluid_particles,
             self.boundary_particles,
             self.threads,
@@ -54,14 +58,16 @@ impl BenchRow {
             self.particle_steps_per_second(),
             self.peak_memory_bytes
                 .map(|b| format!("{:.1}", b as Real / 1048576.0))
-                .unwrap_or_default()
+                .unwrap_or_default(),
+            self.list_rebuilds,
+            self.neighbors_per_particle,
         )
     }
 
     /// Parses `to_csv`.
     pub fn from_csv(line: &str) -> Option<Self> {
         let f: Vec<&str> = line.trim().split(',').collect();
-        if f.len() != 9 {
+        if f.len() != 11 {
             return None;
         }
         Some(Self {
@@ -72,6 +78,8 @@ impl BenchRow {
             mean_dt: f[4].parse().ok()?,
             wall_seconds: f[5].parse().ok()?,
             peak_memory_bytes: f[8].parse::<Real>().ok().map(|m| (m * 1048576.0) as u64),
+            list_rebuilds: f[9].parse().ok()?,
+            neighbors_per_particle: f[10].parse().ok()?,
         })
     }
 }
@@ -132,5 +140,8 @@ pub fn bench_one(case: &Case, warmup_steps: u64) -> Result<BenchRow, RunError> {
         mean_dt: case.motion.periods * case.period() / motion.steps.max(1) as Real,
         wall_seconds,
         peak_memory_bytes: peak_memory_bytes(),
+        list_rebuilds: motion.list_rebuilds,
+        neighbors_per_particle: motion.neighbor_pairs as Real
+            / motion.fluid_particles.max(1) as Real,
     })
 }

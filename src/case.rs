@@ -121,15 +121,53 @@ pub struct SphSection {
     pub boundary_force_coefficient: Real,
     /// Target spacing Δp of the boundary particles along the walls (m), eq. (11).
     pub boundary_spacing: Real,
-    /// Factor C on the viscous (Courant) time-step criterion Δt_2 = C·2h/(c_s(2+α)).
-    /// The paper prints none (C = 1), but its predictor-corrector amplifies acoustic modes by
-    /// about 1 + (c k Δt)⁴/8 per step, which α = 0.02 damps only for C ≲ 0.3 (see README).
-    #[serde(default = "default_courant_factor")]
-    pub courant_factor: Real,
+    /// Time integration scheme (see `Integrator`).
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// Factor C on the viscous (Courant) time-step criterion Δt_2 = C·2h/(c_s(2+α)); the paper
+    /// prints none (C = 1). When absent: 1 for the leap-frog, 0.25 for the predictor-corrector,
+    /// which amplifies acoustic modes by about 1 + (c k Δt)⁴/8 per step (see README).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub courant_factor: Option<Real>,
 }
 
-fn default_courant_factor() -> Real {
-    0.25
+/// How the particles are advanced in time.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Kick-drift-kick leap-frog with the density drifted by the half-step velocities: one
+    /// force evaluation per step, stable at the paper's full Δt_2.
+    #[default]
+    Leapfrog,
+    /// The conventions' predictor-corrector (Monaghan 1989, Gray 2001): two evaluations per
+    /// step, stable only at a fraction of Δt_2.
+    PredictorCorrector,
+}
+
+impl Integrator {
+    /// The case-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Leapfrog => "leapfrog",
+            Integrator::PredictorCorrector => "predictor-corrector",
+        }
+    }
+
+    /// The default factor on Δt_2 for this scheme.
+    pub fn default_courant_factor(self) -> Real {
+        match self {
+            Integrator::Leapfrog => 1.0,
+            Integrator::PredictorCorrector => 0.25,
+        }
+    }
+}
+
+impl SphSection {
+    /// The factor C on Δt_2 in use: the case's, or the integrator's default.
+    pub fn time_step_factor(&self) -> Real {
+        self.courant_factor
+            .unwrap_or_else(|| self.integrator.default_courant_factor())
+    }
 }
 
 fn default_smoothing_ratio() -> Real {
@@ -347,11 +385,12 @@ impl Case {
             s.boundary_force_coefficient,
         )?;
         positive("sph.boundary_spacing", s.boundary_spacing)?;
-        if !(s.courant_factor.is_finite() && s.courant_factor > 0.0 && s.courant_factor <= 1.0) {
+        let factor = s.time_step_factor();
+        if !(factor.is_finite() && factor > 0.0 && factor <= 1.0) {
             return Err(invalid(
                 "sph.courant_factor",
-                s.courant_factor,
-                "must be in (0, 1] (1 is the paper's criterion, 0.25 the stable default)",
+                factor,
+                "must be in (0, 1] (1 is the paper's criterion; the predictor-corrector needs about 0.25)",
             ));
         }
         let smoothing_length = s.particle_spacing * s.smoothing_ratio;

@@ -577,7 +577,7 @@ fn bench(
     }
     let exe = std::env::current_exe().context("locating the slosh binary")?;
     println!(
-        "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10}",
+        "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10} {:>9} {:>10}",
         "fluid",
         "boundary",
         "threads",
@@ -586,7 +586,9 @@ fn bench(
         "wall s",
         "wall/sim s",
         "particle-st/s",
-        "peak MiB"
+        "peak MiB",
+        "rebuilds",
+        "neighbors"
     );
     let mut rows = vec![slosh::bench::BenchRow::CSV_HEADER.to_string()];
     for &n in particles {
@@ -612,7 +614,7 @@ fn bench(
             let row = slosh::bench::BenchRow::from_csv(&line)
                 .with_context(|| format!("unreadable benchmark row `{line}`"))?;
             println!(
-                "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10}",
+                "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10} {:>9} {:>10.1}",
                 row.fluid_particles,
                 row.boundary_particles,
                 row.threads,
@@ -623,7 +625,9 @@ fn bench(
                 row.particle_steps_per_second(),
                 row.peak_memory_bytes
                     .map(|b| format!("{:.1}", b as Real / 1048576.0))
-                    .unwrap_or_else(|| "n/a".into())
+                    .unwrap_or_else(|| "n/a".into()),
+                row.list_rebuilds,
+                row.neighbors_per_particle,
             );
             rows.push(line);
         }

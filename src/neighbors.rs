@@ -100,20 +100,30 @@ impl CellList {
     /// within one cell size, in a fixed order.
     #[inline]
     pub fn for_each_candidate(&self, x: Real, y: Real, mut visit: impl FnMut(usize)) {
+        for range in self.candidate_ranges(x, y) {
+            for &k in &self.sorted[range] {
+                visit(k);
+            }
+        }
+    }
+
+    /// The three ranges of `sorted_order()` (one per row of the 3×3 block around the point)
+    /// that hold every point within one cell size of (x, y); empty when nothing was built.
+    #[inline]
+    pub fn candidate_ranges(&self, x: Real, y: Real) -> [std::ops::Range<usize>; 3] {
+        let mut ranges = [0..0, 0..0, 0..0];
         if self.sorted.is_empty() {
-            return;
+            return ranges;
         }
         let (cx, cy) = self.cell_coordinates(x, y);
         let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.columns - 1));
         let (y0, y1) = (cy.saturating_sub(1), (cy + 1).min(self.rows - 1));
-        for row in y0..=y1 {
+        for (slot, row) in ranges.iter_mut().zip(y0..=y1) {
             // Cells x0..=x1 of a row are contiguous in `sorted`.
-            let start = self.cell_start[row * self.columns + x0];
-            let end = self.cell_start[row * self.columns + x1 + 1];
-            for &k in &self.sorted[start..end] {
-                visit(k);
-            }
+            *slot = self.cell_start[row * self.columns + x0]
+                ..self.cell_start[row * self.columns + x1 + 1];
         }
+        ranges
     }
 }
 
@@ -193,20 +203,41 @@ impl NeighborList {
     ) {
         debug_assert!(radius <= cells.cell_size() * (1.0 + 1e-12));
         let radius_squared = radius * radius;
+        let sorted = cells.sorted_order();
         self.offsets.clear();
-        self.indices.clear();
         self.offsets.push(0);
+        let mut count = 0;
         for i in 0..qx.len() {
             let (x, y) = (qx[i], qy[i]);
-            cells.for_each_candidate(x, y, |j| {
-                let dx = x - px[j];
-                let dy = y - py[j];
-                if dx * dx + dy * dy < radius_squared && !(exclude_self && i == j) {
-                    self.indices.push(j as u32);
+            let ranges = cells.candidate_ranges(x, y);
+            let candidates: usize = ranges.iter().map(|r| r.len()).sum();
+            if self.indices.len() < count + candidates {
+                self.indices.resize(2 * (count + candidates), 0);
+            }
+            for range in ranges {
+                for &j in &sorted[range] {
+                    let dx = x - px[j];
+                    let dy = y - py[j];
+                    // Branch-free append: the slot is always written and kept only when the
+                    // point is in range (the test is unpredictable, a third of them pass).
+                    let keep = (dx * dx + dy * dy < radius_squared) & !(exclude_self && i == j);
+                    self.indices[count] = j as u32;
+                    count += keep as usize;
                 }
-            });
-            self.offsets.push(self.indices.len());
+            }
+            self.offsets.push(count);
         }
+    }
+
+    /// Where each query point's neighbours start in the flat list (one more entry than points),
+    /// for per-pair arrays aligned with the list.
+    pub fn offsets(&self) -> &[usize] {
+        &self.offsets
+    }
+
+    /// Total number of stored pairs.
+    pub fn pair_count(&self) -> usize {
+        self.offsets.last().copied().unwrap_or(0)
     }
 
     /// Neighbours of query point i.

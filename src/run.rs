@@ -140,6 +140,10 @@ pub struct Motion {
     pub fluid_particles: usize,
     /// Boundary particles.
     pub boundary_particles: usize,
+    /// Neighbour-list rebuilds during the motion.
+    pub list_rebuilds: u64,
+    /// Fluid pairs in the neighbour list at the end (each pair counted from both sides).
+    pub neighbor_pairs: usize,
 }
 
 /// Runs `case.motion.periods` periods of the case's roll from a settled simulation (the
@@ -152,6 +156,7 @@ pub fn run_motion(
     simulation.set_motion(crate::motion::TankMotion::of_case(case));
     let end = case.motion.periods * case.period();
     let settling_steps = simulation.steps();
+    let (settling_rebuilds, _) = simulation.neighbor_statistics();
     let settling_residual_speed = max_speed(&simulation);
     let (mut times, mut angles, mut moments) = (Vec::new(), Vec::new(), Vec::new());
     let start = simulation.settling_start();
@@ -185,7 +190,10 @@ pub fn run_motion(
     angles.push(pose.angle);
     moments.push(loads.moment);
     observer.step(&last, &simulation)?;
+    let (rebuilds, neighbor_pairs) = simulation.neighbor_statistics();
     Ok(Motion {
+        list_rebuilds: rebuilds - settling_rebuilds,
+        neighbor_pairs,
         times,
         angles,
         moments,
@@ -214,6 +222,7 @@ pub fn run_settled(
         settling_residual_speed,
         fluid_particles,
         boundary_particles,
+        ..
     } = run_motion(simulation, case, observer)?;
     let window = whole_period_window(
         0.0,

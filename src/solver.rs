@@ -1,9 +1,9 @@
 //! The weakly compressible SPH solver: rates of eqs. (4)-(5) with the boundary force of
-//! eqs. (9)-(11), and the predictor-corrector leap-frog of Monaghan (1989) as used by Gray (2001),
-//! with the paper's three time-step criteria (section 3.5).
+//! eqs. (9)-(11), advanced by a kick-drift-kick leap-frog (default) or the predictor-corrector of
+//! Monaghan (1989) as used by Gray (2001), with the paper's three time-step criteria (section 3.5).
 
 use crate::boundary::{BoundaryParticles, RepulsiveForce};
-use crate::case::Case;
+use crate::case::{Case, Integrator};
 use crate::eos::Tait;
 use crate::geometry::TankShape;
 use crate::kernel::CubicSpline;
@@ -123,9 +123,12 @@ pub struct StepReport {
 }
 
 /// Velocity relaxation rate during settling, in units of √(g/dp), the frequency of gravity waves
-/// at the particle scale: slower free-surface modes settle instead of being frozen. The rate is
-/// held over the first part of settling and decays linearly to zero at t = 0.
-const SETTLING_DAMPING: Real = 1.0;
+/// at the particle scale. The rate is held over the first part of settling and decays linearly to
+/// zero at t = 0. 0.2 still overdamps the first sloshing mode, yet lets the particles of the
+/// initial square lattice finish their small rearrangements (single particles hopping to a
+/// staggered neighbour arrangement) during settling: at 1.0 they crept, stalled by the damping,
+/// and hopped at up to 10% of √(g h) after it, in the still tank of `tests/physics.rs`.
+const SETTLING_DAMPING: Real = 0.2;
 
 /// Fraction of the settling time with full damping before its linear decay.
 const SETTLING_HOLD: Real = 0.5;
@@ -137,19 +140,28 @@ const SKIN: Real = 0.2;
 /// Positions at which the neighbour lists were built.
 #[derive(Debug, Clone, Default)]
 struct ListReference {
+    /// Fluid positions at the last fluid-list build.
     fluid_x: Vec<Real>,
     fluid_y: Vec<Real>,
+    /// Fluid and wall positions at the last wall-list build.
+    wall_fluid_x: Vec<Real>,
+    wall_fluid_y: Vec<Real>,
     boundary_x: Vec<Real>,
     boundary_y: Vec<Real>,
 }
 
-/// Largest distance moved by any point since `x0`, `y0`.
-fn max_displacement(x: &[Real], y: &[Real], x0: &[Real], y0: &[Real]) -> Real {
-    let mut largest: Real = 0.0;
+/// The two largest distances moved by any points since `x0`, `y0` (largest first): no pair
+/// can have closed in by more than their sum.
+fn largest_displacements(x: &[Real], y: &[Real], x0: &[Real], y0: &[Real]) -> [Real; 2] {
+    let (mut first, mut second): (Real, Real) = (0.0, 0.0);
     for k in 0..x.len() {
-        largest = largest.max((x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2));
+        let d = (x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2);
+        if d > second {
+            second = d.min(first);
+            first = d.max(first);
+        }
     }
-    largest.sqrt()
+    [first.sqrt(), second.sqrt()]
 }
 
 /// A time step below this fraction of the viscous criterion is reported as a collapse.
@@ -160,6 +172,7 @@ const MIN_STEP_FRACTION: Real = 1e-3;
 #[derive(Debug, Clone)]
 pub struct Simulation {
     physics: Physics,
+    integrator: Integrator,
     motion: TankMotion,
     open_top: bool,
     tank: TankShape,
@@ -181,6 +194,20 @@ pub struct Simulation {
     wall_neighbors: NeighborList,
     skin: Real,
     rates: Vec<Rates>,
+    rates_scratch: Vec<Rates>,
+    /// (dW/dr)/r of every listed fluid pair (aligned with `fluid_neighbors`), from the last
+    /// geometry pass: the continuity and momentum passes at the same positions reuse it.
+    kernel_gradients: Vec<Real>,
+    /// `kernel_gradients` belong to the current positions and lists.
+    gradients_current: bool,
+    /// `rates` and `last_loads` belong to the current state (leap-frog: the end of the last step).
+    rates_current: bool,
+    /// Neighbour-list rebuilds so far.
+    list_rebuilds: u64,
+    /// Loads of the last force evaluation.
+    last_loads: Loads,
+    /// Smallest wall distance of the last force evaluation (m).
+    last_nearest_wall: Real,
     /// P/ρ² of each particle, the pressure term of eq. (5), computed once per evaluation.
     pressure_term: Vec<Real>,
     start_x: Vec<Real>,
@@ -219,13 +246,14 @@ impl Simulation {
                 viscosity,
                 wall,
             },
+            integrator: case.sph.integrator,
             motion: TankMotion::of_case(case),
             open_top: case.tank.open_top,
             tank,
             settling_time: case.run.settling_time,
             settling_damping_rate: SETTLING_DAMPING * (GRAVITY / case.sph.particle_spacing).sqrt(),
             gravity_step: 0.5 * (h / GRAVITY).sqrt(),
-            viscous_step: case.sph.courant_factor * 2.0 * h
+            viscous_step: case.sph.time_step_factor() * 2.0 * h
                 / (case.sph.sound_speed * (2.0 + case.sph.viscosity_alpha)),
             boundary_step_factor: 0.5 / f.sqrt(),
             fluid,
@@ -242,6 +270,13 @@ impl Simulation {
             wall_neighbors: NeighborList::default(),
             skin: SKIN * h,
             rates: vec![Rates::default(); n],
+            rates_scratch: Vec::with_capacity(n),
+            kernel_gradients: Vec::new(),
+            gradients_current: false,
+            rates_current: false,
+            list_rebuilds: 0,
+            last_loads: Loads::default(),
+            last_nearest_wall: Real::INFINITY,
             pressure_term: vec![0.0; n],
             start_x: vec![0.0; n],
             start_y: vec![0.0; n],
@@ -488,25 +523,33 @@ impl Simulation {
 
     /// Ends settling now: the clock jumps to t = 0, where the motion starts (benchmarks).
     pub fn skip_to_motion(&mut self) {
-        self.time = self.time.max(0.0);
+        if self.time < 0.0 {
+            self.time = 0.0;
+            self.rates_current = false;
+        }
     }
 
     /// Replaces the motion (e.g. to hold the tank at a fixed tilt or stop it).
     pub fn set_motion(&mut self, motion: TankMotion) {
         self.motion = motion;
+        self.rates_current = false;
     }
 
     /// Advances one step of at most `max_dt` seconds; reports the state at the step's start.
     pub fn step(&mut self, max_dt: Real) -> Result<StepReport, SimulationError> {
-        let t = self.time;
-        let pose = self.motion.pose(t);
-        let (loads, nearest_wall) = self.evaluate(&pose, true);
+        match self.integrator {
+            Integrator::Leapfrog => self.step_leapfrog(max_dt),
+            Integrator::PredictorCorrector => self.step_predictor_corrector(max_dt),
+        }
+    }
+
+    /// The step allowed at the current state by the three criteria, or the collapse error.
+    fn time_step(&self, nearest_wall: Real) -> Result<TimeStepLimits, SimulationError> {
         let limits = TimeStepLimits {
             gravity: self.gravity_step,
             viscous: self.viscous_step,
             boundary: self.boundary_step_factor * nearest_wall,
         };
-        let dt = limits.step().min(max_dt);
         if limits.step() < MIN_STEP_FRACTION * self.viscous_step {
             let closest = (0..self.rates.len())
                 .min_by(|&a, &b| {
@@ -516,12 +559,94 @@ impl Simulation {
                 })
                 .unwrap_or(0);
             return Err(SimulationError::TimeStepCollapsed {
-                time: t,
+                time: self.time,
                 particle: self.fluid.id.get(closest).copied().unwrap_or(0),
                 dt: limits.step(),
                 distance: nearest_wall,
             });
         }
+        Ok(limits)
+    }
+
+    /// Kick-drift-kick leap-frog (velocity Verlet) with the density drifted alongside the
+    /// positions: v^{n+1/2} = v^n + Δt/2 a^n; x^{n+1} = x^n + Δt v^{n+1/2};
+    /// ρ^{n+1} = ρ^n + Δt/2 [D(x^n) + D(x^{n+1})] with both continuity rates D (eq. 4) taken
+    /// with v^{n+1/2}; v^{n+1} = v^{n+1/2} + Δt/2 a^{n+1}. Velocity and density are staggered
+    /// as in the symplectic leap-frog of the linear acoustic system, so the scheme is stable up to
+    /// c k Δt = 2, where the predictor-corrector grows for every Δt (README, "Departures").
+    /// One momentum pass per step; the artificial viscosity (eq. 6) sees v^{n+1} predicted with a^n.
+    fn step_leapfrog(&mut self, max_dt: Real) -> Result<StepReport, SimulationError> {
+        let t = self.time;
+        let pose = self.motion.pose(t);
+        if !self.rates_current {
+            let (loads, nearest) = self.evaluate(&pose, true);
+            self.last_loads = loads;
+            self.last_nearest_wall = nearest;
+            self.rates_current = true;
+        }
+        let (loads, limits) = (self.last_loads, self.time_step(self.last_nearest_wall)?);
+        let dt = limits.step().min(max_dt);
+        let half = 0.5 * dt;
+        let n = self.fluid.len();
+        // Kick with a^n.
+        for k in 0..n {
+            self.fluid.vx[k] += half * self.rates[k].ax;
+            self.fluid.vy[k] += half * self.rates[k].ay;
+        }
+        // First half of the density drift: continuity at x^n with v^{n+1/2}.
+        if !self.gradients_current {
+            self.geometry_pass();
+        }
+        self.cached_density_rates();
+        for k in 0..n {
+            self.fluid.density[k] += half * self.rates[k].density_rate;
+        }
+        // Drift.
+        for k in 0..n {
+            self.fluid.x[k] += dt * self.fluid.vx[k];
+            self.fluid.y[k] += dt * self.fluid.vy[k];
+        }
+        self.gradients_current = false;
+        self.time = t + dt;
+        self.steps += 1;
+        let end_pose = self.motion.pose(self.time);
+        self.boundary.place(&end_pose);
+        self.update_lists(true);
+        // Second half of the density drift at x^{n+1}, then the forces there.
+        self.geometry_pass();
+        for k in 0..n {
+            self.fluid.density[k] += half * self.rates[k].density_rate;
+            // The viscosity sees v^{n+1} predicted with a^n.
+            self.start_vx[k] = self.fluid.vx[k] + half * self.rates[k].ax;
+            self.start_vy[k] = self.fluid.vy[k] + half * self.rates[k].ay;
+        }
+        let (end_loads, nearest) = self.force_pass(true);
+        self.last_loads = end_loads;
+        self.last_nearest_wall = nearest;
+        // Kick with a^{n+1}.
+        for k in 0..n {
+            self.fluid.vx[k] += half * self.rates[k].ax;
+            self.fluid.vy[k] += half * self.rates[k].ay;
+        }
+        self.relax_if_settling(t, dt);
+        self.check(&end_pose)?;
+        Ok(StepReport {
+            time: t,
+            pose,
+            loads,
+            dt,
+            limits,
+        })
+    }
+
+    /// The conventions' predictor-corrector: predict v, ρ and r to the half step with the rates
+    /// at t_n, evaluate the rates there, correct, and extrapolate to t_n + Δt.
+    fn step_predictor_corrector(&mut self, max_dt: Real) -> Result<StepReport, SimulationError> {
+        let t = self.time;
+        let pose = self.motion.pose(t);
+        let (loads, nearest_wall) = self.evaluate(&pose, true);
+        let limits = self.time_step(nearest_wall)?;
+        let dt = limits.step().min(max_dt);
         let half = 0.5 * dt;
         let n = self.fluid.len();
         self.start_x.copy_from_slice(&self.fluid.x);
@@ -538,6 +663,7 @@ impl Simulation {
             self.fluid.vy[k] = self.start_vy[k] + half * r.ay;
             self.fluid.density[k] = self.start_density[k] + half * r.density_rate;
         }
+        self.gradients_current = false;
         let pose_half = self.motion.pose(t + half);
         self.evaluate(&pose_half, false);
         // Corrector at the half step with its own rates, then x^{n+1} = 2 x^{n+1/2} − x^n.
@@ -551,18 +677,11 @@ impl Simulation {
             self.fluid.vy[k] = self.start_vy[k] + dt * r.ay;
             self.fluid.density[k] = self.start_density[k] + dt * r.density_rate;
         }
+        self.gradients_current = false;
+        self.rates_current = false;
         self.time = t + dt;
         self.steps += 1;
-        if t < 0.0 {
-            // Settling: relax velocities, held then decaying linearly to zero at t = 0.
-            let remaining = -(t + half) / self.settling_time.max(dt);
-            let rate = self.settling_damping_rate * (remaining / (1.0 - SETTLING_HOLD)).min(1.0);
-            let factor = 1.0 / (1.0 + dt * rate.max(0.0));
-            for k in 0..n {
-                self.fluid.vx[k] *= factor;
-                self.fluid.vy[k] *= factor;
-            }
-        }
+        self.relax_if_settling(t, dt);
         let end_pose = self.motion.pose(self.time);
         self.check(&end_pose)?;
         Ok(StepReport {
@@ -574,18 +693,39 @@ impl Simulation {
         })
     }
 
+    /// Settling (t < 0): relax velocities at a rate held, then decaying linearly to zero at t = 0.
+    fn relax_if_settling(&mut self, t: Real, dt: Real) {
+        if t >= 0.0 {
+            return;
+        }
+        let remaining = -(t + 0.5 * dt) / self.settling_time.max(dt);
+        let rate = self.settling_damping_rate * (remaining / (1.0 - SETTLING_HOLD)).min(1.0);
+        let factor = 1.0 / (1.0 + dt * rate.max(0.0));
+        for k in 0..self.fluid.len() {
+            self.fluid.vx[k] *= factor;
+            self.fluid.vy[k] *= factor;
+        }
+    }
+
     /// Loads on the tank in the current state, without stepping (e.g. the last sample of a run).
     pub fn current_loads(&mut self) -> (Pose, Loads) {
         let pose = self.motion.pose(self.time);
-        let (loads, _) = self.evaluate(&pose, false);
-        (pose, loads)
+        if !self.rates_current {
+            let (loads, nearest) = self.evaluate(&pose, false);
+            self.last_loads = loads;
+            self.last_nearest_wall = nearest;
+            // The predictor-corrector recomputes its rates at every step start anyway.
+            self.rates_current = self.integrator == Integrator::Leapfrog;
+        }
+        (pose, self.last_loads)
     }
 
     /// Force of the liquid on each boundary particle (N/m, earth frame) in the current state,
     /// the reactions of eqs. (9)-(11) that eq. (12) sums: wall loads resolved along the walls.
     pub fn wall_forces(&mut self) -> Vec<[Real; 2]> {
         let pose = self.motion.pose(self.time);
-        self.evaluate(&pose, false);
+        self.boundary.place(&pose);
+        self.update_lists(false);
         let mut forces = vec![[0.0; 2]; self.boundary.len()];
         let (f, b) = (&self.fluid, &self.boundary);
         for i in 0..f.len() {
@@ -615,9 +755,30 @@ impl Simulation {
             .for_each_candidate(point[0], point[1], visit);
     }
 
+    /// Neighbour-list rebuilds so far and the fluid pairs in the current list (each pair counted
+    /// from both sides), for the benchmark's record of where the time goes.
+    pub fn neighbor_statistics(&self) -> (u64, usize) {
+        (self.list_rebuilds, self.fluid_neighbors.pair_count())
+    }
+
     /// The kernel.
     pub fn kernel(&self) -> &CubicSpline {
         &self.physics.kernel
+    }
+
+    /// Rebuilds the fluid-wall pair list at the current positions.
+    fn build_wall_list(&mut self) {
+        self.boundary_cells
+            .build(&self.boundary.x, &self.boundary.y);
+        self.wall_neighbors.build(
+            &self.fluid.x,
+            &self.fluid.y,
+            &self.boundary_cells,
+            &self.boundary.x,
+            &self.boundary.y,
+            self.boundary_cells.cell_size(),
+            false,
+        );
     }
 
     /// Rebuilds the neighbour lists if a pair may have come within range since they were built
@@ -626,26 +787,44 @@ impl Simulation {
     /// particles in cell order for locality.
     fn update_lists(&mut self, allow_permute: bool) {
         if let Some(reference) = &self.list_reference {
-            let fluid_moved = max_displacement(
+            let [fluid_first, fluid_second] = largest_displacements(
                 &self.fluid.x,
                 &self.fluid.y,
                 &reference.fluid_x,
                 &reference.fluid_y,
             );
-            let wall_moved = max_displacement(
-                &self.boundary.x,
-                &self.boundary.y,
-                &reference.boundary_x,
-                &reference.boundary_y,
-            );
-            if 2.0 * fluid_moved < self.skin && fluid_moved + wall_moved < self.skin {
+            if fluid_first + fluid_second < self.skin {
+                let [wall_moved, _] = largest_displacements(
+                    &self.boundary.x,
+                    &self.boundary.y,
+                    &reference.boundary_x,
+                    &reference.boundary_y,
+                );
+                let [fluid_moved, _] = largest_displacements(
+                    &self.fluid.x,
+                    &self.fluid.y,
+                    &reference.wall_fluid_x,
+                    &reference.wall_fluid_y,
+                );
+                if fluid_moved + wall_moved >= self.skin {
+                    // The fluid pairs and their gradients stay as they are.
+                    self.build_wall_list();
+                    self.remember_wall_list_positions();
+                }
                 return;
             }
         }
+        self.gradients_current = false;
+        self.list_rebuilds += 1;
         self.fluid_cells.build(&self.fluid.x, &self.fluid.y);
         if allow_permute {
-            self.fluid
-                .permute(self.fluid_cells.sorted_order(), &mut self.scratch);
+            let order = self.fluid_cells.sorted_order();
+            self.fluid.permute(order, &mut self.scratch);
+            // The leap-frog still needs a^n after the drift (for the viscosity's velocities).
+            self.rates_scratch.clear();
+            self.rates_scratch
+                .extend(order.iter().map(|&k| self.rates[k]));
+            std::mem::swap(&mut self.rates, &mut self.rates_scratch);
             self.fluid_cells.mark_permuted();
         }
         let (x, y) = (&self.fluid.x, &self.fluid.y);
@@ -658,21 +837,21 @@ impl Simulation {
             self.fluid_cells.cell_size(),
             true,
         );
-        self.boundary_cells
-            .build(&self.boundary.x, &self.boundary.y);
-        self.wall_neighbors.build(
-            x,
-            y,
-            &self.boundary_cells,
-            &self.boundary.x,
-            &self.boundary.y,
-            self.boundary_cells.cell_size(),
-            false,
-        );
+        self.build_wall_list();
+        let reference = self.list_reference.get_or_insert_with(Default::default);
+        reference.fluid_x.clear();
+        reference.fluid_x.extend_from_slice(&self.fluid.x);
+        reference.fluid_y.clear();
+        reference.fluid_y.extend_from_slice(&self.fluid.y);
+        self.remember_wall_list_positions();
+    }
+
+    /// Records the fluid and wall positions the wall list was built at.
+    fn remember_wall_list_positions(&mut self) {
         let reference = self.list_reference.get_or_insert_with(Default::default);
         for (target, source) in [
-            (&mut reference.fluid_x, x),
-            (&mut reference.fluid_y, y),
+            (&mut reference.wall_fluid_x, &self.fluid.x),
+            (&mut reference.wall_fluid_y, &self.fluid.y),
             (&mut reference.boundary_x, &self.boundary.x),
             (&mut reference.boundary_y, &self.boundary.y),
         ] {
@@ -681,11 +860,62 @@ impl Simulation {
         }
     }
 
-    /// Places the walls for `pose`, updates the neighbour lists and pressures, and computes every
-    /// particle's rates. Returns the loads and the smallest wall distance.
+    /// Places the walls for `pose`, updates the neighbour lists, and computes every particle's
+    /// rates at the current state. Returns the loads and the smallest wall distance.
     fn evaluate(&mut self, pose: &Pose, allow_permute: bool) -> (Loads, Real) {
         self.boundary.place(pose);
         self.update_lists(allow_permute);
+        self.geometry_pass();
+        self.force_pass(false)
+    }
+
+    /// Kernel gradients of every listed pair at the current positions, and the continuity rates
+    /// (eq. 4) with the current velocities.
+    fn geometry_pass(&mut self) {
+        self.kernel_gradients
+            .resize(self.fluid_neighbors.pair_count(), 0.0);
+        let fluid = &self.fluid;
+        let neighbors = &self.fluid_neighbors;
+        let kernel = &self.physics.kernel;
+        for_blocks(
+            neighbors.offsets(),
+            0,
+            &mut self.kernel_gradients,
+            &mut self.rates,
+            &|i, gradients, rates| {
+                rates.density_rate = pair_geometry(i, kernel, fluid, neighbors.of(i), gradients);
+            },
+        );
+        self.gradients_current = true;
+    }
+
+    /// Continuity rates (eq. 4) with the current velocities and the stored kernel gradients.
+    fn cached_density_rates(&mut self) {
+        let fluid = &self.fluid;
+        let neighbors = &self.fluid_neighbors;
+        let gradients = &self.kernel_gradients;
+        let offsets = neighbors.offsets();
+        self.rates
+            .par_iter_mut()
+            .with_min_len(BLOCK)
+            .enumerate()
+            .for_each(|(i, out)| {
+                out.density_rate = cached_density_rate(
+                    i,
+                    fluid,
+                    neighbors.of(i),
+                    &gradients[offsets[i]..offsets[i + 1]],
+                );
+            });
+    }
+
+    /// Pressures from the densities (eq. 8), then the accelerations (eqs. 5-7, 9-11) and wall
+    /// reactions with the stored kernel gradients. Returns the loads and the smallest wall
+    /// distance.
+    /// With `predicted_velocities`, the viscosity uses `start_vx`, `start_vy` instead of the
+    /// particles' velocities.
+    fn force_pass(&mut self, predicted_velocities: bool) -> (Loads, Real) {
+        debug_assert!(self.gradients_current);
         let eos = self.physics.eos;
         for ((p, term), rho) in self
             .fluid
@@ -703,19 +933,29 @@ impl Simulation {
         let wall_neighbors = &self.wall_neighbors;
         let physics = &self.physics;
         let pressure_term = &self.pressure_term;
+        let gradients = &self.kernel_gradients;
+        let offsets = fluid_neighbors.offsets();
+        let velocities = if predicted_velocities {
+            [&self.start_vx[..], &self.start_vy[..]]
+        } else {
+            [&fluid.vx[..], &fluid.vy[..]]
+        };
         self.rates
             .par_iter_mut()
-            .with_min_len(256)
+            .with_min_len(BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
-                *out = particle_rates(
+                particle_forces(
                     i,
                     physics,
                     fluid,
+                    velocities,
                     pressure_term,
                     fluid_neighbors.of(i),
+                    &gradients[offsets[i]..offsets[i + 1]],
                     boundary,
                     wall_neighbors.of(i),
+                    out,
                 )
             });
         let loads = Loads::total(self.rates.iter().map(|r| r.reaction));
@@ -766,38 +1006,123 @@ impl Simulation {
     }
 }
 
-/// Rates of fluid particle i: continuity (eq. 4), momentum with artificial viscosity and gravity
-/// (eqs. 5-7), and the boundary repulsion (eqs. 9-11) with its reaction for the loads (eq. 12).
-/// Each particle writes only its own result, so threads need no locks and sums keep their order.
+/// Particles per parallel work item: large enough to amortise the scheduling.
+const BLOCK: usize = 256;
+
+/// Runs `work(i, gradients of i's pairs, rates of i)` for every particle of the block starting
+/// at `first`, splitting the pair array along the list offsets so that threads write disjoint
+/// parts without locks or allocation.
+fn for_blocks<F>(
+    offsets: &[usize],
+    first: usize,
+    gradients: &mut [Real],
+    rates: &mut [Rates],
+    work: &F,
+) where
+    F: Fn(usize, &mut [Real], &mut Rates) + Sync,
+{
+    let count = rates.len();
+    if count <= BLOCK {
+        let base = offsets[first];
+        for (k, rate) in rates.iter_mut().enumerate() {
+            let i = first + k;
+            work(
+                i,
+                &mut gradients[offsets[i] - base..offsets[i + 1] - base],
+                rate,
+            );
+        }
+        return;
+    }
+    let middle = count / 2;
+    let (rates_low, rates_high) = rates.split_at_mut(middle);
+    let (low, high) = gradients.split_at_mut(offsets[first + middle] - offsets[first]);
+    rayon::join(
+        || for_blocks(offsets, first, low, rates_low, work),
+        || for_blocks(offsets, first + middle, high, rates_high, work),
+    );
+}
+
+/// Stores (dW/dr)/r of each pair of particle i in `gradients` and returns its continuity rate
+/// (eq. 4) with the current velocities.
 #[inline]
-fn particle_rates(
+fn pair_geometry(
     i: usize,
-    physics: &Physics,
+    kernel: &CubicSpline,
     fluid: &FluidParticles,
-    pressure_term: &[Real],
-    fluid_neighbors: &[u32],
-    boundary: &BoundaryParticles,
-    wall_neighbors: &[u32],
-) -> Rates {
+    neighbors: &[u32],
+    gradients: &mut [Real],
+) -> Real {
     let (xi, yi) = (fluid.x[i], fluid.y[i]);
     let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
-    let rho_i = fluid.density[i];
-    let pressure_term_i = pressure_term[i];
-    let (mut ax, mut ay, mut density_rate) = (0.0, -GRAVITY, 0.0);
-    for &j in fluid_neighbors {
+    let mut density_rate = 0.0;
+    for (slot, &j) in gradients.iter_mut().zip(neighbors) {
         let j = j as usize;
         let dx = xi - fluid.x[j];
         let dy = yi - fluid.y[j];
         // No range test: the list holds pairs out to 2h plus the skin, and the kernel derivative
         // is zero beyond 2h, so those pairs add exact zeros without a mispredicted branch.
-        let r2 = dx * dx + dy * dy;
-        let grad = physics.kernel.derivative_over_distance(r2.sqrt());
+        let grad = kernel.derivative_over_distance((dx * dx + dy * dy).sqrt());
+        *slot = grad;
         let v_dot_r = (vxi - fluid.vx[j]) * dx + (vyi - fluid.vy[j]) * dy;
-        let m_j = fluid.mass[j];
-        let rho_j = fluid.density[j];
-        density_rate += m_j * v_dot_r * grad;
-        let pi_ij = physics.viscosity.pi(v_dot_r, r2, 0.5 * (rho_i + rho_j));
-        let coefficient = m_j * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
+        density_rate += fluid.mass[j] * v_dot_r * grad;
+    }
+    density_rate
+}
+
+/// Continuity rate of particle i (eq. 4) with the current velocities and its pairs' stored
+/// kernel gradients (positions unchanged since they were computed).
+#[inline]
+fn cached_density_rate(
+    i: usize,
+    fluid: &FluidParticles,
+    neighbors: &[u32],
+    gradients: &[Real],
+) -> Real {
+    let (xi, yi) = (fluid.x[i], fluid.y[i]);
+    let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
+    let mut density_rate = 0.0;
+    for (&grad, &j) in gradients.iter().zip(neighbors) {
+        let j = j as usize;
+        let v_dot_r =
+            (vxi - fluid.vx[j]) * (xi - fluid.x[j]) + (vyi - fluid.vy[j]) * (yi - fluid.y[j]);
+        density_rate += fluid.mass[j] * v_dot_r * grad;
+    }
+    density_rate
+}
+
+/// Accelerations of fluid particle i: momentum with artificial viscosity and gravity
+/// (eqs. 5-7) and the boundary repulsion (eqs. 9-11) with its reaction for the loads (eq. 12).
+/// Each particle writes only its own result, so threads need no locks and sums keep their order.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn particle_forces(
+    i: usize,
+    physics: &Physics,
+    fluid: &FluidParticles,
+    [vx, vy]: [&[Real]; 2],
+    pressure_term: &[Real],
+    fluid_neighbors: &[u32],
+    gradients: &[Real],
+    boundary: &BoundaryParticles,
+    wall_neighbors: &[u32],
+    out: &mut Rates,
+) {
+    let (xi, yi) = (fluid.x[i], fluid.y[i]);
+    let (vxi, vyi) = (vx[i], vy[i]);
+    let rho_i = fluid.density[i];
+    let pressure_term_i = pressure_term[i];
+    let (mut ax, mut ay) = (0.0, -GRAVITY);
+    for (&grad, &j) in gradients.iter().zip(fluid_neighbors) {
+        let j = j as usize;
+        let dx = xi - fluid.x[j];
+        let dy = yi - fluid.y[j];
+        let r2 = dx * dx + dy * dy;
+        let v_dot_r = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy;
+        let pi_ij = physics
+            .viscosity
+            .pi(v_dot_r, r2, 0.5 * (rho_i + fluid.density[j]));
+        let coefficient = fluid.mass[j] * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
         ax -= coefficient * dx;
         ay -= coefficient * dy;
     }
@@ -818,11 +1143,8 @@ fn particle_rates(
         reaction.moment += boundary.x[a] * fy - boundary.y[a] * fx;
         nearest_wall = nearest_wall.min(normal.max(0.0));
     }
-    Rates {
-        ax,
-        ay,
-        density_rate,
-        reaction,
-        nearest_wall,
-    }
+    out.ax = ax;
+    out.ay = ay;
+    out.reaction = reaction;
+    out.nearest_wall = nearest_wall;
 }

@@ -127,10 +127,15 @@ fn model_ranges() {
         "3",
     );
     assert_names(
-        "courant_factor =",
-        "courant_factor = 1.5",
+        "integrator =",
+        "integrator = \"leapfrog\"\ncourant_factor = 1.5",
         "sph.courant_factor",
         "1.5",
+    );
+    let unknown = error_of(&with("integrator =", "integrator = \"euler\""));
+    assert!(
+        unknown.contains("euler") && unknown.contains("predictor-corrector"),
+        "{unknown}"
     );
     assert_names(
         "roll_amplitude_deg =",
