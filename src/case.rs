@@ -121,6 +121,9 @@ pub struct SphSection {
     pub boundary_force_coefficient: Real,
     /// Target spacing Δp of the boundary particles along the walls (m), eq. (11).
     pub boundary_spacing: Real,
+    /// Where the boundary particles sit (see `BoundaryPlacement`).
+    #[serde(default)]
+    pub boundary_placement: BoundaryPlacement,
     /// Time integration scheme (see `Integrator`).
     #[serde(default)]
     pub integrator: Integrator,
@@ -129,6 +132,19 @@ pub struct SphSection {
     /// which amplifies acoustic modes by about 1 + (c k Δt)⁴/8 per step (see README).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub courant_factor: Option<Real>,
+}
+
+/// Where the repulsive boundary particles are placed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundaryPlacement {
+    /// One wall gap δ outside the walls, δ = standoff − dp/2 with the standoff where the
+    /// repulsion of eq. (9) carries the bottom's hydrostatic load: the liquid then fills the
+    /// tank as drawn (its edge particles dp/2 from the walls), instead of a tank shrunk by δ.
+    #[default]
+    Offset,
+    /// On the walls, as in the paper: the liquid keeps a gap δ from every wall.
+    OnWall,
 }
 
 /// How the particles are advanced in time.

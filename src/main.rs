@@ -19,9 +19,10 @@ use std::time::Instant;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, global = true)]
-    threads: Option<usize>,
+    /// Worker threads (default: all cores). Results do not depend on it. For `bench`, the
+    /// comma-separated thread counts to time each resolution with (default 1,2).
+    #[arg(long, global = true, value_delimiter = ',')]
+    threads: Vec<usize>,
 }
 
 #[derive(Subcommand)]
@@ -87,9 +88,6 @@ enum Command {
         /// Approximate fluid particle counts (the paper's is 2519).
         #[arg(long, value_delimiter = ',', default_value = "2519,40000")]
         particles: Vec<usize>,
-        /// Thread counts to run each resolution with.
-        #[arg(long = "threads-list", value_delimiter = ',', default_value = "1,2")]
-        threads_list: Vec<usize>,
         /// Simulated seconds of roll timed per configuration.
         #[arg(long, default_value_t = 0.2)]
         sim_time: Real,
@@ -141,10 +139,17 @@ enum Command {
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
-    if let Some(threads) = cli.threads {
-        if threads == 0 {
-            bail!("--threads must be at least 1");
-        }
+    if let Some(bad) = cli.threads.iter().find(|&&t| t == 0) {
+        bail!("--threads must be at least 1, got {bad}");
+    }
+    let is_bench = matches!(cli.command, Command::Bench { .. });
+    if !is_bench && cli.threads.len() > 1 {
+        bail!(
+            "--threads takes one count (a list only for `slosh bench`), got {:?}",
+            cli.threads
+        );
+    }
+    if let (false, Some(&threads)) = (is_bench, cli.threads.first()) {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build_global()
@@ -190,13 +195,16 @@ fn main() -> Result<()> {
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
         Command::Bench {
             particles,
-            threads_list,
             sim_time,
             warmup_steps,
             csv,
         } => bench(
             &particles,
-            &threads_list,
+            if cli.threads.is_empty() {
+                &[1, 2]
+            } else {
+                &cli.threads
+            },
             sim_time,
             warmup_steps,
             csv.as_deref(),
@@ -567,9 +575,6 @@ fn bench(
     }
     if let Some(bad) = particles.iter().find(|&&n| n < 100) {
         bail!("--particles must be at least 100 each, got {bad}");
-    }
-    if threads.contains(&0) {
-        bail!("--threads-list entries must be at least 1");
     }
     for &n in particles {
         slosh::bench::validate(&slosh::bench::case_for(&Case::paper(), n, sim_time))

@@ -33,9 +33,15 @@ fn shepard(
     }
 }
 
-/// Pressure (Pa) at the tank point `tank_point`, Shepard-normalised; NaN when no particle is
-/// within 2h (the point is dry).
+/// Pressure (Pa) at the tank point `tank_point`. On a wall (within dp/2), the pressure the wall
+/// feels: its boundary particles' normal load per unit length, Shepard-averaged along the wall
+/// (`Simulation::wall_pressure`), what a flush-mounted sensor measures and what the loads of
+/// eq. (12) are made of. Elsewhere the particles' pressures, Shepard-normalised; NaN when no
+/// particle is within 2h (the point is dry).
 pub fn probe_pressure(simulation: &Simulation, tank_point: [Real; 2]) -> Real {
+    if let Some(pressure) = simulation.wall_pressure(tank_point) {
+        return pressure;
+    }
     let pose = simulation.pose_at(simulation.time());
     let point = pose.to_earth(tank_point);
     shepard(simulation, point, &|j| simulation.fluid.pressure[j]).0
@@ -64,6 +70,35 @@ pub fn gauge_elevation(simulation: &Simulation, case: &Case, tank_x: Real) -> Re
         previous = current;
     }
     elevation
+}
+
+/// Position of a surge front along the tank bottom (m from the left wall): the farthest point
+/// of the line one particle spacing above the bottom where the kernel-interpolated volume
+/// fraction is still ½ or more (the gauges' free-surface test laid along the floor), found on
+/// steps of dp/4 and refined linearly. Particles thrown ahead of the surge do not count.
+pub fn front_position(simulation: &Simulation, case: &Case) -> Real {
+    let pose = simulation.pose_at(simulation.time());
+    let dp = case.sph.particle_spacing;
+    let step = 0.25 * dp;
+    let steps = (case.tank.breadth / step).ceil() as usize;
+    let fraction_at = |distance: Real| {
+        let tank = [
+            distance - 0.5 * case.tank.breadth,
+            case.tank.bottom_above_axis + dp,
+        ];
+        shepard(simulation, pose.to_earth(tank), &|_| 0.0).1
+    };
+    let mut front = 0.0;
+    let mut previous = fraction_at(0.0);
+    for k in 1..=steps {
+        let distance = k as Real * step;
+        let current = fraction_at(distance);
+        if previous >= 0.5 && current < 0.5 {
+            front = distance - step + (previous - 0.5) / (previous - current) * step;
+        }
+        previous = current;
+    }
+    front
 }
 
 /// Header of `gauges.csv` for the case's gauges and probes.

@@ -3,7 +3,7 @@
 //! Monaghan (1989) as used by Gray (2001), with the paper's three time-step criteria (section 3.5).
 
 use crate::boundary::{BoundaryParticles, RepulsiveForce};
-use crate::case::{Case, Integrator};
+use crate::case::{BoundaryPlacement, Case, Integrator};
 use crate::eos::Tait;
 use crate::geometry::TankShape;
 use crate::kernel::CubicSpline;
@@ -77,6 +77,8 @@ struct Rates {
     reaction: BoundaryReaction,
     /// Smallest normal distance to an interacting boundary particle (m), for Δt_3.
     nearest_wall: Real,
+    /// How many of the particle's listed neighbours are within 2h (see `pairs_in_range`).
+    pairs_in_range: usize,
 }
 
 /// The constants of the rate equations.
@@ -176,8 +178,12 @@ pub struct Simulation {
     motion: TankMotion,
     open_top: bool,
     tank: TankShape,
+    /// The rectangle of the boundary particles (the tank, or the tank grown by the offset).
+    boundary_tank: TankShape,
     settling_time: Real,
     settling_damping_rate: Real,
+    /// Initial particle spacing dp (m).
+    particle_spacing: Real,
     gravity_step: Real,
     viscous_step: Real,
     boundary_step_factor: Real,
@@ -198,6 +204,10 @@ pub struct Simulation {
     /// (dW/dr)/r of every listed fluid pair (aligned with `fluid_neighbors`), from the last
     /// geometry pass: the continuity and momentum passes at the same positions reuse it.
     kernel_gradients: Vec<Real>,
+    /// The neighbours within 2h, packed at the front of each particle's list slots (aligned
+    /// with `kernel_gradients`, `Rates::pairs_in_range` of them): the passes after the geometry
+    /// pass skip the skin's pairs, whose kernel gradient is zero.
+    pairs_in_range: Vec<u32>,
     /// `kernel_gradients` belong to the current positions and lists.
     gradients_current: bool,
     /// `rates` and `last_loads` belong to the current state (leap-frog: the end of the last step).
@@ -233,8 +243,12 @@ impl Simulation {
         let wall =
             RepulsiveForce::new(h, case.sph.sound_speed, case.sph.boundary_force_coefficient);
         let tank = case.tank_shape();
-        let boundary =
-            BoundaryParticles::for_tank(&tank, case.sph.boundary_spacing, case.tank.open_top);
+        let boundary_tank = Self::boundary_tank(case);
+        let boundary = BoundaryParticles::for_tank(
+            &boundary_tank,
+            case.sph.boundary_spacing,
+            case.tank.open_top,
+        );
         let fluid = Self::initial_lattice(case, &eos);
         let n = fluid.len();
         let max_spacing = boundary.spacing.iter().cloned().fold(0.0, Real::max);
@@ -250,8 +264,10 @@ impl Simulation {
             motion: TankMotion::of_case(case),
             open_top: case.tank.open_top,
             tank,
+            boundary_tank,
             settling_time: case.run.settling_time,
             settling_damping_rate: SETTLING_DAMPING * (GRAVITY / case.sph.particle_spacing).sqrt(),
+            particle_spacing: case.sph.particle_spacing,
             gravity_step: 0.5 * (h / GRAVITY).sqrt(),
             viscous_step: case.sph.time_step_factor() * 2.0 * h
                 / (case.sph.sound_speed * (2.0 + case.sph.viscosity_alpha)),
@@ -272,6 +288,7 @@ impl Simulation {
             rates: vec![Rates::default(); n],
             rates_scratch: Vec::with_capacity(n),
             kernel_gradients: Vec::new(),
+            pairs_in_range: Vec::new(),
             gradients_current: false,
             rates_current: false,
             list_rebuilds: 0,
@@ -300,21 +317,45 @@ impl Simulation {
         sim
     }
 
-    /// Gap δ (m) between each wall and the liquid's edge at rest: the wall standoff of the outer
-    /// particles less half a spacing. The repulsive walls make the liquid fill the tank shrunk by
-    /// δ on every side (README, "The wall gap").
+    /// Gap δ (m) between the boundary particles and the liquid's edge at rest: the wall standoff
+    /// of the outer particles less half a spacing (README, "The wall gap").
     pub fn wall_gap(case: &Case) -> Real {
         Self::wall_standoff(case) - 0.5 * case.sph.particle_spacing
     }
 
-    /// The tank the model effectively solves: the case's tank shrunk by the wall gap δ on every
-    /// side, the reference for its exact hydrostatics and linear sloshing frequencies.
-    pub fn effective_tank(case: &Case) -> TankShape {
-        let gap = Self::wall_gap(case);
+    /// How far outside the tank's walls the boundary particles sit (m): the wall gap with the
+    /// offset placement, zero on the walls (the paper's).
+    pub fn boundary_offset(case: &Case) -> Real {
+        match case.sph.boundary_placement {
+            BoundaryPlacement::Offset => Self::wall_gap(case).max(0.0),
+            BoundaryPlacement::OnWall => 0.0,
+        }
+    }
+
+    /// Distance (m) from the tank's walls to the centres of the liquid's outer particles at rest.
+    fn fluid_inset(case: &Case) -> Real {
+        Self::wall_standoff(case) - Self::boundary_offset(case)
+    }
+
+    /// The rectangle the boundary particles line: the tank grown by the boundary offset.
+    pub fn boundary_tank(case: &Case) -> TankShape {
+        let offset = Self::boundary_offset(case);
         TankShape {
-            breadth: case.tank.breadth - 2.0 * gap,
-            height: case.tank.height - 2.0 * gap,
-            bottom_above_axis: case.tank.bottom_above_axis + gap,
+            breadth: case.tank.breadth + 2.0 * offset,
+            height: case.tank.height + 2.0 * offset,
+            bottom_above_axis: case.tank.bottom_above_axis - offset,
+        }
+    }
+
+    /// The tank the model effectively solves, the reference for its exact hydrostatics and
+    /// linear sloshing frequencies: the case's tank with the offset placement, the tank shrunk by
+    /// the wall gap δ on every side with the boundary particles on the walls.
+    pub fn effective_tank(case: &Case) -> TankShape {
+        let shrink = Self::wall_gap(case) - Self::boundary_offset(case);
+        TankShape {
+            breadth: case.tank.breadth - 2.0 * shrink,
+            height: case.tank.height - 2.0 * shrink,
+            bottom_above_axis: case.tank.bottom_above_axis + shrink,
         }
     }
 
@@ -357,7 +398,7 @@ impl Simulation {
         let (breadth, depth) = (case.tank.breadth, case.liquid.depth);
         let columns = (breadth / dp).round().max(2.0) as usize;
         let rows = (depth / dp).round().max(2.0) as usize;
-        let standoff = Self::wall_standoff(case).min(0.25 * breadth);
+        let standoff = Self::fluid_inset(case).min(0.25 * breadth);
         let dx = (breadth - 2.0 * standoff) / (columns - 1) as Real;
         let dy = breadth * depth / ((columns * rows) as Real * dx);
         let rho0 = case.liquid.density;
@@ -384,7 +425,7 @@ impl Simulation {
     /// hydrostatic below the rectangle's top.
     fn region_lattice(case: &Case, eos: &Tait, regions: &[[Real; 4]]) -> FluidParticles {
         let dp = case.sph.particle_spacing;
-        let standoff = Self::wall_standoff(case);
+        let standoff = Self::fluid_inset(case);
         let (breadth, height) = (case.tank.breadth, case.tank.height);
         let rho0 = case.liquid.density;
         let mut fluid = FluidParticles::default();
@@ -428,7 +469,7 @@ impl Simulation {
     /// B·depth. Each particle has volume dp², so the liquid's area is N·dp² (within a row of B·depth).
     fn level_lattice_in_heeled_tank(case: &Case, eos: &Tait) -> FluidParticles {
         let dp = case.sph.particle_spacing;
-        let standoff = Self::wall_standoff(case);
+        let standoff = Self::fluid_inset(case);
         let pose = Pose::tilted(case.motion.heel_deg.to_radians());
         let rotation = pose.rotation();
         let tank = case.tank_shape();
@@ -683,6 +724,8 @@ impl Simulation {
         self.steps += 1;
         self.relax_if_settling(t, dt);
         let end_pose = self.motion.pose(self.time);
+        // The walls where the state is (for wall pressures read between steps).
+        self.boundary.place(&end_pose);
         self.check(&end_pose)?;
         Ok(StepReport {
             time: t,
@@ -741,6 +784,68 @@ impl Simulation {
             }
         }
         forces
+    }
+
+    /// The pressure the wall feels (Pa) at `tank_point`, when that point lies on a wall (within
+    /// dp/2 of it): the normal force of the liquid on the wall's boundary particles per unit
+    /// length (the reactions of eqs. 9-11, those eq. 12 sums), Shepard-averaged along the wall
+    /// with the kernel's weights over ±2h. None off the walls, or with no boundary particle near.
+    pub fn wall_pressure(&self, tank_point: [Real; 2]) -> Option<Real> {
+        let tank = &self.tank;
+        let [x, y] = tank_point;
+        let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
+        let (bottom, top) = (tank.bottom_above_axis, tank.bottom_above_axis + tank.height);
+        // (distance to the wall, inward normal, coordinate along the wall)
+        let top_distance = if self.open_top {
+            Real::INFINITY
+        } else {
+            top - y
+        };
+        let walls = [
+            (x - left, [1.0, 0.0], y),
+            (right - x, [-1.0, 0.0], y),
+            (y - bottom, [0.0, 1.0], x),
+            (top_distance, [0.0, -1.0], x),
+        ];
+        let (distance, normal, along) = walls
+            .into_iter()
+            .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))?;
+        if distance.abs() > 0.5 * self.particle_spacing {
+            return None;
+        }
+        let kernel = &self.physics.kernel;
+        let b = &self.boundary;
+        let weight = |a: usize| -> Real {
+            if b.tank_nx[a] != normal[0] || b.tank_ny[a] != normal[1] {
+                return 0.0;
+            }
+            let position = if normal[0] == 0.0 {
+                b.tank_x[a]
+            } else {
+                b.tank_y[a]
+            };
+            kernel.value((position - along).abs())
+        };
+        let total_weight: Real = (0..b.len()).map(weight).sum();
+        if total_weight == 0.0 {
+            return None;
+        }
+        let f = &self.fluid;
+        let mut weighted = 0.0;
+        for i in 0..f.len() {
+            for &a in self.wall_neighbors.of(i) {
+                let a = a as usize;
+                let w = weight(a);
+                if w == 0.0 {
+                    continue;
+                }
+                if let Some((acceleration, _)) = b.repulsion(&self.physics.wall, a, f.x[i], f.y[i])
+                {
+                    weighted += w * f.mass[i] * acceleration / b.spacing[a];
+                }
+            }
+        }
+        Some(weighted / total_weight)
     }
 
     /// Calls `visit(k)` for every fluid particle k that may lie within 2h of the earth point
@@ -872,8 +977,9 @@ impl Simulation {
     /// Kernel gradients of every listed pair at the current positions, and the continuity rates
     /// (eq. 4) with the current velocities.
     fn geometry_pass(&mut self) {
-        self.kernel_gradients
-            .resize(self.fluid_neighbors.pair_count(), 0.0);
+        let pairs = self.fluid_neighbors.pair_count();
+        self.kernel_gradients.resize(pairs, 0.0);
+        self.pairs_in_range.resize(pairs, 0);
         let fluid = &self.fluid;
         let neighbors = &self.fluid_neighbors;
         let kernel = &self.physics.kernel;
@@ -881,9 +987,11 @@ impl Simulation {
             neighbors.offsets(),
             0,
             &mut self.kernel_gradients,
+            &mut self.pairs_in_range,
             &mut self.rates,
-            &|i, gradients, rates| {
-                rates.density_rate = pair_geometry(i, kernel, fluid, neighbors.of(i), gradients);
+            &|i, gradients, in_range, rates| {
+                (rates.density_rate, rates.pairs_in_range) =
+                    pair_geometry(i, kernel, fluid, neighbors.of(i), gradients, in_range);
             },
         );
         self.gradients_current = true;
@@ -892,20 +1000,17 @@ impl Simulation {
     /// Continuity rates (eq. 4) with the current velocities and the stored kernel gradients.
     fn cached_density_rates(&mut self) {
         let fluid = &self.fluid;
-        let neighbors = &self.fluid_neighbors;
         let gradients = &self.kernel_gradients;
-        let offsets = neighbors.offsets();
+        let in_range = &self.pairs_in_range;
+        let offsets = self.fluid_neighbors.offsets();
         self.rates
             .par_iter_mut()
             .with_min_len(BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
-                out.density_rate = cached_density_rate(
-                    i,
-                    fluid,
-                    neighbors.of(i),
-                    &gradients[offsets[i]..offsets[i + 1]],
-                );
+                let pairs = offsets[i]..offsets[i] + out.pairs_in_range;
+                out.density_rate =
+                    cached_density_rate(i, fluid, &in_range[pairs.clone()], &gradients[pairs]);
             });
     }
 
@@ -934,6 +1039,7 @@ impl Simulation {
         let physics = &self.physics;
         let pressure_term = &self.pressure_term;
         let gradients = &self.kernel_gradients;
+        let in_range = &self.pairs_in_range;
         let offsets = fluid_neighbors.offsets();
         let velocities = if predicted_velocities {
             [&self.start_vx[..], &self.start_vy[..]]
@@ -945,14 +1051,15 @@ impl Simulation {
             .with_min_len(BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
+                let pairs = offsets[i]..offsets[i] + out.pairs_in_range;
                 particle_forces(
                     i,
                     physics,
                     fluid,
                     velocities,
                     pressure_term,
-                    fluid_neighbors.of(i),
-                    &gradients[offsets[i]..offsets[i + 1]],
+                    &in_range[pairs.clone()],
+                    &gradients[pairs],
                     boundary,
                     wall_neighbors.of(i),
                     out,
@@ -968,8 +1075,10 @@ impl Simulation {
     }
 
     fn check(&self, pose: &Pose) -> Result<(), SimulationError> {
-        let [x_min, y_min] = [-0.5 * self.tank.breadth, self.tank.bottom_above_axis];
-        let [x_max, y_max] = [x_min + self.tank.breadth, y_min + self.tank.height];
+        // A particle has crossed a wall when it is beyond the boundary particles' line.
+        let walls = &self.boundary_tank;
+        let [x_min, y_min] = [-0.5 * walls.breadth, walls.bottom_above_axis];
+        let [x_max, y_max] = [x_min + walls.breadth, y_min + walls.height];
         let f = &self.fluid;
         let rotation = pose.rotation();
         for k in 0..f.len() {
@@ -1009,42 +1118,51 @@ impl Simulation {
 /// Particles per parallel work item: large enough to amortise the scheduling.
 const BLOCK: usize = 256;
 
-/// Runs `work(i, gradients of i's pairs, rates of i)` for every particle of the block starting
-/// at `first`, splitting the pair array along the list offsets so that threads write disjoint
-/// parts without locks or allocation.
+/// Runs `work(i, gradient slots of i, in-range slots of i, rates of i)` for every particle of the
+/// block starting at `first`, splitting the pair arrays along the list offsets so that threads
+/// write disjoint parts without locks or allocation.
 fn for_blocks<F>(
     offsets: &[usize],
     first: usize,
     gradients: &mut [Real],
+    in_range: &mut [u32],
     rates: &mut [Rates],
     work: &F,
 ) where
-    F: Fn(usize, &mut [Real], &mut Rates) + Sync,
+    F: Fn(usize, &mut [Real], &mut [u32], &mut Rates) + Sync,
 {
     let count = rates.len();
     if count <= BLOCK {
         let base = offsets[first];
         for (k, rate) in rates.iter_mut().enumerate() {
             let i = first + k;
-            work(
-                i,
-                &mut gradients[offsets[i] - base..offsets[i + 1] - base],
-                rate,
-            );
+            let slots = offsets[i] - base..offsets[i + 1] - base;
+            work(i, &mut gradients[slots.clone()], &mut in_range[slots], rate);
         }
         return;
     }
     let middle = count / 2;
+    let split = offsets[first + middle] - offsets[first];
     let (rates_low, rates_high) = rates.split_at_mut(middle);
-    let (low, high) = gradients.split_at_mut(offsets[first + middle] - offsets[first]);
+    let (low, high) = gradients.split_at_mut(split);
+    let (in_range_low, in_range_high) = in_range.split_at_mut(split);
     rayon::join(
-        || for_blocks(offsets, first, low, rates_low, work),
-        || for_blocks(offsets, first + middle, high, rates_high, work),
+        || for_blocks(offsets, first, low, in_range_low, rates_low, work),
+        || {
+            for_blocks(
+                offsets,
+                first + middle,
+                high,
+                in_range_high,
+                rates_high,
+                work,
+            )
+        },
     );
 }
 
-/// Stores (dW/dr)/r of each pair of particle i in `gradients` and returns its continuity rate
-/// (eq. 4) with the current velocities.
+/// Packs the neighbours of particle i within 2h, with (dW/dr)/r of each, at the front of its
+/// slots, and returns its continuity rate (eq. 4) with the current velocities and their number.
 #[inline]
 fn pair_geometry(
     i: usize,
@@ -1052,22 +1170,26 @@ fn pair_geometry(
     fluid: &FluidParticles,
     neighbors: &[u32],
     gradients: &mut [Real],
-) -> Real {
+    in_range: &mut [u32],
+) -> (Real, usize) {
     let (xi, yi) = (fluid.x[i], fluid.y[i]);
     let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
     let mut density_rate = 0.0;
-    for (slot, &j) in gradients.iter_mut().zip(neighbors) {
-        let j = j as usize;
-        let dx = xi - fluid.x[j];
-        let dy = yi - fluid.y[j];
-        // No range test: the list holds pairs out to 2h plus the skin, and the kernel derivative
-        // is zero beyond 2h, so those pairs add exact zeros without a mispredicted branch.
+    let mut count = 0;
+    for &j in neighbors {
+        let index = j as usize;
+        let dx = xi - fluid.x[index];
+        let dy = yi - fluid.y[index];
+        // No range test: the kernel derivative is zero beyond 2h, so the skin's pairs add exact
+        // zeros here, and the branch-free packing below drops them (the test is unpredictable).
         let grad = kernel.derivative_over_distance((dx * dx + dy * dy).sqrt());
-        *slot = grad;
-        let v_dot_r = (vxi - fluid.vx[j]) * dx + (vyi - fluid.vy[j]) * dy;
-        density_rate += fluid.mass[j] * v_dot_r * grad;
+        let v_dot_r = (vxi - fluid.vx[index]) * dx + (vyi - fluid.vy[index]) * dy;
+        density_rate += fluid.mass[index] * v_dot_r * grad;
+        gradients[count] = grad;
+        in_range[count] = j;
+        count += (grad != 0.0) as usize;
     }
-    density_rate
+    (density_rate, count)
 }
 
 /// Continuity rate of particle i (eq. 4) with the current velocities and its pairs' stored

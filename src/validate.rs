@@ -376,14 +376,7 @@ impl Observer for Recorder<'_> {
         let case = &self.validation.case;
         for (k, c) in self.validation.comparisons.iter().enumerate() {
             let value = match c.measured {
-                Measured::Front => {
-                    let pose = simulation.pose_at(t);
-                    let f = &simulation.fluid;
-                    let front = (0..f.len())
-                        .map(|i| pose.to_tank([f.x[i], f.y[i]])[0])
-                        .fold(Real::NEG_INFINITY, Real::max);
-                    front + 0.5 * case.tank.breadth
-                }
+                Measured::Front => crate::probes::front_position(simulation, case),
                 Measured::Probe(i) => {
                     let p = &case.probes[i];
                     crate::probes::probe_pressure(simulation, [p.x, p.y])

@@ -189,7 +189,7 @@ fn bench_prints_a_well_formed_row() {
         "bench",
         "--particles",
         "300",
-        "--threads-list",
+        "--threads",
         "1",
         "--sim-time",
         "0.005",

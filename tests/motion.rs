@@ -32,7 +32,8 @@ fn heave_loads_the_tank_with_the_liquid_inertia() {
     let mut case = common::coarse_case();
     case.motion.roll_amplitude_deg = 0.0;
     case.motion.omega = 10.0;
-    case.motion.periods = 3.0;
+    // Five analysed periods: over two, the wall-rattle noise alone moved the phase by ~5°.
+    case.motion.periods = 6.0;
     case.motion.ramp_periods = 0.0;
     case.motion.transient_periods = 1.0;
     let (amplitude, omega) = (0.002, 10.0);

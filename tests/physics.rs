@@ -67,18 +67,16 @@ fn heeled_tank_moment_is_the_static_moment_of_the_liquid_weight() {
         }
     }
     let moment = sum / count as Real;
-    // The repulsive walls hold the liquid's edge δ = standoff − dp/2 off every wall, so the
-    // liquid fills the tank shrunk by δ on each side: that is the geometry the model solves.
-    let effective = Simulation::effective_tank(&case);
+    // The exact moment of the liquid's weight in the tank as drawn: the boundary particles sit
+    // a wall gap outside the walls, so the liquid fills the tank itself.
     let angle = 3.0_f64.to_radians();
-    let expected = effective.static_moment(angle, liquid_area, case.liquid.density);
-    let nominal = case
+    let expected = case
         .tank_shape()
         .static_moment(angle, liquid_area, case.liquid.density);
-    // 3%: the bound, against the exact polygon moment of the model's effective tank.
+    // 3%: the bound, against the exact polygon moment.
     assert!(
         (moment / expected - 1.0).abs() < 0.03,
-        "moment {moment:.4} N·m/m vs exact {expected:.4} (nominal tank: {nominal:.4})"
+        "moment {moment:.4} N·m/m vs exact {expected:.4}"
     );
 }
 
@@ -92,13 +90,7 @@ fn free_sloshing_oscillates_at_the_first_linear_frequency() {
     case.liquid.depth = 0.1;
     case.run.settling_time = 1.0;
     case.validate().unwrap();
-    // The linear ω_1 of the tank the model solves: its walls hold the liquid δ off each side.
-    let omega_1 = sloshing_frequency(
-        1,
-        Simulation::effective_tank(&case).breadth,
-        case.liquid.depth,
-    );
-    let nominal = sloshing_frequency(1, case.tank.breadth, case.liquid.depth);
+    let omega_1 = sloshing_frequency(1, case.tank.breadth, case.liquid.depth);
     let period = 2.0 * std::f64::consts::PI / omega_1;
     let mut sim = Simulation::new(&case);
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
@@ -131,12 +123,11 @@ fn free_sloshing_oscillates_at_the_first_linear_frequency() {
         }
     }
     let measured = damped_oscillation_frequency(&times, &moments, 0.5 * omega_1, 1.5 * omega_1);
-    // 5%: the bound, against the effective tank (δ is the model's own wall gap; the
-    // message also shows the nominal tank's ω_1, about 4% lower at dp = 5 mm).
-    eprintln!("free sloshing at {measured:.4} rad/s, ω_1 {omega_1:.4}, nominal {nominal:.4}");
+    // 5%: the bound, against the linear theory of the tank as drawn.
+    eprintln!("free sloshing at {measured:.4} rad/s, linear ω_1 {omega_1:.4}");
     assert!(
         (measured / omega_1 - 1.0).abs() < 0.05,
-        "free sloshing at {measured:.4} rad/s vs linear ω_1 = {omega_1:.4} (nominal tank {nominal:.4})"
+        "free sloshing at {measured:.4} rad/s vs linear ω_1 = {omega_1:.4}"
     );
 }
 

@@ -18,10 +18,11 @@ fn settled(heel_deg: Real) -> (slosh::case::Case, Simulation) {
     (case, sim)
 }
 
-/// The free-surface level (earth y) of the liquid at rest in the model's effective tank.
+/// The free-surface level (earth y) of the liquid at rest in the tank, exactly, for the
+/// liquid's area (the particles' volume).
 fn exact_level(case: &slosh::case::Case, sim: &Simulation) -> Real {
     let area: Real = sim.fluid.mass.iter().sum::<Real>() / case.liquid.density;
-    Simulation::effective_tank(case)
+    case.tank_shape()
         .liquid_polygon(case.motion.heel_deg.to_radians(), area)
         .iter()
         .map(|p| p[1])
@@ -37,13 +38,38 @@ fn gauges_read_the_still_surface_upright_and_heeled() {
         for x in [-0.2, 0.0, 0.25] {
             // The gauge line x = const of the tank meets the level y_earth = level where
             // x sin θ + y cos θ = level; its elevation is measured from the tank bottom.
-            let expected = (level - x * angle.sin()) / angle.cos() - case.tank.bottom_above_axis;
+            // Upright this is the case's depth (the lattice carries exactly B·depth).
+            let expected = if heel == 0.0 {
+                case.liquid.depth
+            } else {
+                (level - x * angle.sin()) / angle.cos() - case.tank.bottom_above_axis
+            };
             let measured = gauge_elevation(&sim, &case, x);
             // Half a particle spacing: the bound; the surface is resolved to about
             // that by the ½ crossing of the interpolated volume fraction.
             assert!(
                 (measured - expected).abs() < 0.5 * case.sph.particle_spacing,
                 "heel {heel}°, x = {x}: gauge {measured:.5} m vs exact {expected:.5} m"
+            );
+        }
+    }
+}
+
+#[test]
+fn wall_probes_read_the_hydrostatic_pressure_upright_and_heeled() {
+    for heel in [0.0, 3.0] {
+        let (case, sim) = settled(heel);
+        let level = exact_level(&case, &sim);
+        let pose = slosh::motion::Pose::tilted(heel.to_radians());
+        for x in [-0.1, 0.0, 0.1] {
+            let tank_point = [x, case.tank.bottom_above_axis];
+            let depth_above = level - pose.to_earth(tank_point)[1];
+            let expected = case.liquid.density * slosh::GRAVITY * depth_above;
+            let measured = probe_pressure(&sim, tank_point);
+            // 5%: the bound for a probe in a resting column.
+            assert!(
+                (measured / expected - 1.0).abs() < 0.05,
+                "heel {heel}°, bottom probe at x = {x}: {measured:.1} Pa vs ρ0 g d = {expected:.1} Pa"
             );
         }
     }
@@ -59,8 +85,12 @@ fn probes_interpolate_the_pressure_at_their_tank_point() {
         sim.fluid.pressure[k] = a + b * sim.fluid.y[k];
     }
     let pose = slosh::motion::Pose::tilted(3.0_f64.to_radians());
+    let level = exact_level(&case, &sim);
     for x in [-0.15, 0.0, 0.15] {
-        let tank_point = [x, case.tank.bottom_above_axis + 0.02];
+        // Halfway between the bottom and the surface, where the kernel is least truncated.
+        let bottom = pose.to_earth([x, case.tank.bottom_above_axis])[1];
+        let half_depth = 0.5 * (level - bottom) / 3.0_f64.to_radians().cos();
+        let tank_point = [x, case.tank.bottom_above_axis + half_depth];
         let earth = pose.to_earth(tank_point);
         let expected = a + b * earth[1];
         let measured = probe_pressure(&sim, tank_point);

@@ -23,7 +23,7 @@ fn dam_break_front_follows_martin_and_moyce() {
     let data = read_data(case.comparisons[0].data);
     let front = |t: f64| at(&simulated.curves[0], t);
     // Early on the model runs ahead: the experiment's gate was still lifting and the
-    // repulsive floor is free-slip. At T = 2 the front is ~19% ahead (README), beyond the
+    // repulsive floor is free-slip. At T = 2 the front is ~17% ahead (README), beyond the
     // issue's 15%, so that bound is not claimed here; the lead must stay below 25%.
     let early = front(2.0) / at(&data, 2.0) - 1.0;
     assert!(
