@@ -179,17 +179,31 @@ mod tests {
     }
 }
 
+/// Query points per parallel block of a list build.
+const BUILD_BLOCK: usize = 512;
+
+/// One block's part of a list build: its neighbour indices and the running count after each of
+/// its query points. Kept between builds so that rebuilding allocates nothing once warm.
+#[derive(Debug, Clone, Default)]
+struct BlockList {
+    indices: Vec<u32>,
+    ends: Vec<usize>,
+}
+
 /// Compressed lists of neighbour indices, one slice per particle (Verlet list): the candidates
 /// within `radius` when it was built, in the cell list's fixed order.
 #[derive(Debug, Clone, Default)]
 pub struct NeighborList {
     offsets: Vec<usize>,
     indices: Vec<u32>,
+    blocks: Vec<BlockList>,
 }
 
 impl NeighborList {
     /// Rebuilds the list of, for every query point (qx[i], qy[i]), the points of `cells` (built
     /// on `px`, `py`) closer than `radius`, skipping the point itself when `exclude_self`.
+    /// Blocks of query points are searched in parallel, then joined in order: the result does
+    /// not depend on the thread count.
     #[allow(clippy::too_many_arguments)]
     pub fn build(
         &mut self,
@@ -201,31 +215,48 @@ impl NeighborList {
         radius: Real,
         exclude_self: bool,
     ) {
+        use rayon::prelude::*;
         debug_assert!(radius <= cells.cell_size() * (1.0 + 1e-12));
         let radius_squared = radius * radius;
         let sorted = cells.sorted_order();
+        let block_count = qx.len().div_ceil(BUILD_BLOCK);
+        self.blocks.resize_with(block_count, BlockList::default);
+        self.blocks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(b, block)| {
+                let mut count = 0;
+                block.ends.clear();
+                for i in b * BUILD_BLOCK..((b + 1) * BUILD_BLOCK).min(qx.len()) {
+                    let (x, y) = (qx[i], qy[i]);
+                    let ranges = cells.candidate_ranges(x, y);
+                    let candidates: usize = ranges.iter().map(|r| r.len()).sum();
+                    if block.indices.len() < count + candidates {
+                        block.indices.resize(2 * (count + candidates), 0);
+                    }
+                    for range in ranges {
+                        for &j in &sorted[range] {
+                            let dx = x - px[j];
+                            let dy = y - py[j];
+                            // Branch-free append: the slot is always written and kept only when
+                            // the point is in range (the test is unpredictable, a third pass).
+                            let keep =
+                                (dx * dx + dy * dy < radius_squared) & !(exclude_self && i == j);
+                            block.indices[count] = j as u32;
+                            count += keep as usize;
+                        }
+                    }
+                    block.ends.push(count);
+                }
+            });
         self.offsets.clear();
         self.offsets.push(0);
-        let mut count = 0;
-        for i in 0..qx.len() {
-            let (x, y) = (qx[i], qy[i]);
-            let ranges = cells.candidate_ranges(x, y);
-            let candidates: usize = ranges.iter().map(|r| r.len()).sum();
-            if self.indices.len() < count + candidates {
-                self.indices.resize(2 * (count + candidates), 0);
-            }
-            for range in ranges {
-                for &j in &sorted[range] {
-                    let dx = x - px[j];
-                    let dy = y - py[j];
-                    // Branch-free append: the slot is always written and kept only when the
-                    // point is in range (the test is unpredictable, a third of them pass).
-                    let keep = (dx * dx + dy * dy < radius_squared) & !(exclude_self && i == j);
-                    self.indices[count] = j as u32;
-                    count += keep as usize;
-                }
-            }
-            self.offsets.push(count);
+        self.indices.clear();
+        for block in &self.blocks {
+            let base = self.indices.len();
+            let used = block.ends.last().copied().unwrap_or(0);
+            self.indices.extend_from_slice(&block.indices[..used]);
+            self.offsets.extend(block.ends.iter().map(|end| base + end));
         }
     }
 
@@ -237,7 +268,7 @@ impl NeighborList {
 
     /// Total number of stored pairs.
     pub fn pair_count(&self) -> usize {
-        self.offsets.last().copied().unwrap_or(0)
+        self.indices.len()
     }
 
     /// Neighbours of query point i.

@@ -155,14 +155,22 @@ struct ListReference {
 /// The two largest distances moved by any points since `x0`, `y0` (largest first): no pair
 /// can have closed in by more than their sum.
 fn largest_displacements(x: &[Real], y: &[Real], x0: &[Real], y0: &[Real]) -> [Real; 2] {
-    let (mut first, mut second): (Real, Real) = (0.0, 0.0);
-    for k in 0..x.len() {
-        let d = (x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2);
+    // The two largest squared displacements, merged pairwise (exact, so in any order).
+    let push = |[first, second]: [Real; 2], d: Real| {
         if d > second {
-            second = d.min(first);
-            first = d.max(first);
+            [d.max(first), d.min(first)]
+        } else {
+            [first, second]
         }
-    }
+    };
+    let [first, second] = (0..x.len())
+        .into_par_iter()
+        .with_min_len(SERIAL_LOOP)
+        .fold(
+            || [0.0, 0.0],
+            |top, k| push(top, (x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2)),
+        )
+        .reduce(|| [0.0, 0.0], |a, b| push(push(a, b[0]), b[1]));
     [first.sqrt(), second.sqrt()]
 }
 
@@ -628,24 +636,24 @@ impl Simulation {
         let (loads, limits) = (self.last_loads, self.time_step(self.last_nearest_wall)?);
         let dt = limits.step().min(max_dt);
         let half = 0.5 * dt;
-        let n = self.fluid.len();
         // Kick with a^n.
-        for k in 0..n {
-            self.fluid.vx[k] += half * self.rates[k].ax;
-            self.fluid.vy[k] += half * self.rates[k].ay;
-        }
-        // First half of the density drift: continuity at x^n with v^{n+1/2}.
+        kick(&mut self.fluid, &self.rates, half, 1.0);
+        // First half of the density drift: continuity at x^n with v^{n+1/2}; then the drift.
         if !self.gradients_current {
             self.geometry_pass();
         }
         self.cached_density_rates();
-        for k in 0..n {
-            self.fluid.density[k] += half * self.rates[k].density_rate;
-        }
-        // Drift.
-        for k in 0..n {
-            self.fluid.x[k] += dt * self.fluid.vx[k];
-            self.fluid.y[k] += dt * self.fluid.vy[k];
+        {
+            let f = &mut self.fluid;
+            (&mut f.x, &mut f.y, &mut f.density, (&f.vx, &f.vy))
+                .into_par_iter()
+                .zip(self.rates.par_iter())
+                .with_min_len(SERIAL_LOOP)
+                .for_each(|((x, y, density, (vx, vy)), r)| {
+                    *density += half * r.density_rate;
+                    *x += dt * vx;
+                    *y += dt * vy;
+                });
         }
         self.gradients_current = false;
         self.time = t + dt;
@@ -653,23 +661,32 @@ impl Simulation {
         let end_pose = self.motion.pose(self.time);
         self.boundary.place(&end_pose);
         self.update_lists(true);
-        // Second half of the density drift at x^{n+1}, then the forces there.
+        // Second half of the density drift at x^{n+1}, then the forces there; the viscosity
+        // sees v^{n+1} predicted with a^n.
         self.geometry_pass();
-        for k in 0..n {
-            self.fluid.density[k] += half * self.rates[k].density_rate;
-            // The viscosity sees v^{n+1} predicted with a^n.
-            self.start_vx[k] = self.fluid.vx[k] + half * self.rates[k].ax;
-            self.start_vy[k] = self.fluid.vy[k] + half * self.rates[k].ay;
+        {
+            let f = &mut self.fluid;
+            (
+                &mut f.density,
+                &mut self.start_vx,
+                &mut self.start_vy,
+                (&f.vx, &f.vy),
+            )
+                .into_par_iter()
+                .zip(self.rates.par_iter())
+                .with_min_len(SERIAL_LOOP)
+                .for_each(|((density, px, py, (vx, vy)), r)| {
+                    *density += half * r.density_rate;
+                    *px = vx + half * r.ax;
+                    *py = vy + half * r.ay;
+                });
         }
         let (end_loads, nearest) = self.force_pass(true);
         self.last_loads = end_loads;
         self.last_nearest_wall = nearest;
-        // Kick with a^{n+1}.
-        for k in 0..n {
-            self.fluid.vx[k] += half * self.rates[k].ax;
-            self.fluid.vy[k] += half * self.rates[k].ay;
-        }
-        self.relax_if_settling(t, dt);
+        // Kick with a^{n+1}, and the settling's velocity relaxation.
+        let factor = self.settling_factor(t, dt);
+        kick(&mut self.fluid, &self.rates, half, factor);
         self.check(&end_pose)?;
         Ok(StepReport {
             time: t,
@@ -736,14 +753,23 @@ impl Simulation {
         })
     }
 
-    /// Settling (t < 0): relax velocities at a rate held, then decaying linearly to zero at t = 0.
-    fn relax_if_settling(&mut self, t: Real, dt: Real) {
+    /// The factor on the velocities after a step from `t` of `dt`: during settling (t < 0) they
+    /// are relaxed at a rate held, then decaying linearly to zero at t = 0; 1 afterwards.
+    fn settling_factor(&self, t: Real, dt: Real) -> Real {
         if t >= 0.0 {
-            return;
+            return 1.0;
         }
         let remaining = -(t + 0.5 * dt) / self.settling_time.max(dt);
         let rate = self.settling_damping_rate * (remaining / (1.0 - SETTLING_HOLD)).min(1.0);
-        let factor = 1.0 / (1.0 + dt * rate.max(0.0));
+        1.0 / (1.0 + dt * rate.max(0.0))
+    }
+
+    /// Settling (t < 0): relax velocities by `settling_factor`.
+    fn relax_if_settling(&mut self, t: Real, dt: Real) {
+        let factor = self.settling_factor(t, dt);
+        if factor == 1.0 {
+            return;
+        }
         for k in 0..self.fluid.len() {
             self.fluid.vx[k] *= factor;
             self.fluid.vy[k] *= factor;
@@ -1022,16 +1048,17 @@ impl Simulation {
     fn force_pass(&mut self, predicted_velocities: bool) -> (Loads, Real) {
         debug_assert!(self.gradients_current);
         let eos = self.physics.eos;
-        for ((p, term), rho) in self
-            .fluid
-            .pressure
-            .iter_mut()
-            .zip(self.pressure_term.iter_mut())
-            .zip(&self.fluid.density)
-        {
-            *p = eos.pressure(*rho);
-            *term = *p / (rho * rho);
-        }
+        (
+            &mut self.fluid.pressure,
+            &mut self.pressure_term,
+            &self.fluid.density,
+        )
+            .into_par_iter()
+            .with_min_len(SERIAL_LOOP)
+            .for_each(|(p, term, rho)| {
+                *p = eos.pressure(*rho);
+                *term = *p / (rho * rho);
+            });
         let fluid = &self.fluid;
         let boundary = &self.boundary;
         let fluid_neighbors = &self.fluid_neighbors;
@@ -1081,7 +1108,7 @@ impl Simulation {
         let [x_max, y_max] = [x_min + walls.breadth, y_min + walls.height];
         let f = &self.fluid;
         let rotation = pose.rotation();
-        for k in 0..f.len() {
+        let failure = |k: usize| -> Option<SimulationError> {
             let fields = [
                 ("density", f.density[k]),
                 ("x velocity", f.vx[k]),
@@ -1090,7 +1117,7 @@ impl Simulation {
                 ("y position", f.y[k]),
             ];
             if let Some((quantity, value)) = fields.into_iter().find(|(_, v)| !v.is_finite()) {
-                return Err(SimulationError::NonFinite {
+                return Some(SimulationError::NonFinite {
                     time: self.time,
                     particle: f.id[k],
                     quantity,
@@ -1099,7 +1126,7 @@ impl Simulation {
             }
             let [x, y] = rotation.to_tank([f.x[k], f.y[k]]);
             if x < x_min || x > x_max || y < y_min || (y > y_max && !self.open_top) {
-                return Err(SimulationError::ParticleLeftTank {
+                return Some(SimulationError::ParticleLeftTank {
                     time: self.time,
                     particle: f.id[k],
                     x,
@@ -1110,9 +1137,34 @@ impl Simulation {
                     y_max,
                 });
             }
+            None
+        };
+        // The first failing particle in storage order, whatever the thread count.
+        match (0..f.len())
+            .into_par_iter()
+            .with_min_len(SERIAL_LOOP)
+            .find_map_first(failure)
+        {
+            Some(error) => Err(error),
+            None => Ok(()),
         }
-        Ok(())
     }
+}
+
+/// Particles per parallel chunk of the per-particle update loops: below this they run on one
+/// thread (at the paper's resolution the scheduling would cost more than the loop).
+const SERIAL_LOOP: usize = 8192;
+
+/// v ← (v + Δt/2 · a)·factor for every particle (factor < 1 relaxes velocities in settling).
+fn kick(fluid: &mut FluidParticles, rates: &[Rates], half: Real, factor: Real) {
+    (&mut fluid.vx, &mut fluid.vy)
+        .into_par_iter()
+        .zip(rates.par_iter())
+        .with_min_len(SERIAL_LOOP)
+        .for_each(|((vx, vy), r)| {
+            *vx = (*vx + half * r.ax) * factor;
+            *vy = (*vy + half * r.ay) * factor;
+        });
 }
 
 /// Particles per parallel work item: large enough to amortise the scheduling.
