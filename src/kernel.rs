@@ -80,6 +80,50 @@ impl CubicSpline {
     }
 }
 
+/// (dW/dr)/r of the cubic spline tabulated against r² and interpolated linearly, for the pair
+/// loop: a multiplication, two loads and an interpolation instead of a square root and a division
+/// (the pair loop's bottleneck). With 4096 intervals on [0, 4h²] the error is below 1e-6 of the
+/// kernel's largest value from r = h/2 on (1e-5 from h/4), far below the method's own.
+#[derive(Debug, Clone, Default)]
+pub struct GradientTable {
+    /// Values at r² = k·step, k = 0..=INTERVALS, then a zero beyond the support.
+    values: Vec<Real>,
+    /// 1/step (1/m²).
+    inverse_step: Real,
+}
+
+impl GradientTable {
+    /// Intervals over the support.
+    const INTERVALS: usize = 4096;
+
+    /// The table of `kernel`'s (dW/dr)/r.
+    pub fn new(kernel: &CubicSpline) -> Self {
+        let support_squared = kernel.support_radius().powi(2);
+        let step = support_squared / Self::INTERVALS as Real;
+        let mut values: Vec<Real> = (0..=Self::INTERVALS)
+            .map(|k| kernel.derivative_over_distance((k as Real * step).sqrt()))
+            .collect();
+        // The last node is at 2h exactly, where the derivative vanishes; one more zero lets
+        // every distance beyond the support interpolate between zeros without a branch.
+        values[Self::INTERVALS] = 0.0;
+        values.push(0.0);
+        Self {
+            values,
+            inverse_step: 1.0 / step,
+        }
+    }
+
+    /// (dW/dr)/r (1/m⁴) at the squared distance `distance_squared` (m²); zero beyond 2h.
+    #[inline]
+    pub fn at(&self, distance_squared: Real) -> Real {
+        let position = (distance_squared * self.inverse_step).min(Self::INTERVALS as Real);
+        let k = position as usize;
+        let fraction = position - k as Real;
+        let (low, high) = (self.values[k], self.values[k + 1]);
+        low + fraction * (high - low)
+    }
+}
+
 /// Dimensionless profile of the boundary repulsion, eq. (9) without the factor f:
 /// 2/3 for u < 2/3, 2u − 3/2 u² for 2/3 ≤ u ≤ 1, (2 − u)²/2 for 1 < u ≤ 2, 0 beyond.
 /// Distances at or behind the wall (u ≤ 0) get the plateau value, pushing the particle back.
@@ -121,6 +165,28 @@ mod tests {
                 f(r) * 2.0 * PI * r * dr
             })
             .sum()
+    }
+
+    #[test]
+    fn gradient_table_matches_the_kernel() {
+        let kernel = CubicSpline::new(0.00364);
+        let table = GradientTable::new(&kernel);
+        let h = kernel.smoothing_length();
+        for k in 0..2000 {
+            let r = h * (0.25 + 2.0 * k as Real / 2000.0);
+            let exact = kernel.derivative_over_distance(r);
+            let tabulated = table.at(r * r);
+            // Linear interpolation on 4096 intervals of r² errs by about (step/r²)²/8 relative
+            // (step = 4h²/4096): 1e-5 of the largest |(dW/dr)/r| from r = h/4, 1e-6 from h/2.
+            let scale = kernel.derivative_over_distance(0.0).abs();
+            let bound = if r < 0.5 * h { 1e-5 } else { 1e-6 };
+            assert!(
+                (tabulated - exact).abs() < bound * scale,
+                "r = {r}: table {tabulated} vs kernel {exact}"
+            );
+        }
+        assert_eq!(table.at(4.0001 * h * h), 0.0);
+        assert_eq!(table.at(100.0 * h * h), 0.0);
     }
 
     #[test]

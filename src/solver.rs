@@ -6,7 +6,7 @@ use crate::boundary::{BoundaryParticles, RepulsiveForce};
 use crate::case::{BoundaryPlacement, Case, Integrator};
 use crate::eos::Tait;
 use crate::geometry::TankShape;
-use crate::kernel::CubicSpline;
+use crate::kernel::{CubicSpline, GradientTable};
 use crate::loads::{BoundaryReaction, Loads};
 use crate::motion::{Pose, TankMotion};
 use crate::neighbors::{CellList, NeighborList};
@@ -82,9 +82,11 @@ struct Rates {
 }
 
 /// The constants of the rate equations.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Physics {
     kernel: CubicSpline,
+    /// The kernel's (dW/dr)/r tabulated against r², for the pair loop.
+    gradients: GradientTable,
     eos: Tait,
     viscosity: ArtificialViscosity,
     wall: RepulsiveForce,
@@ -264,6 +266,7 @@ impl Simulation {
         let mut sim = Self {
             physics: Physics {
                 kernel,
+                gradients: GradientTable::new(&kernel),
                 eos,
                 viscosity,
                 wall,
@@ -1008,7 +1011,7 @@ impl Simulation {
         self.pairs_in_range.resize(pairs, 0);
         let fluid = &self.fluid;
         let neighbors = &self.fluid_neighbors;
-        let kernel = &self.physics.kernel;
+        let kernel = &self.physics.gradients;
         for_blocks(
             neighbors.offsets(),
             0,
@@ -1218,7 +1221,7 @@ fn for_blocks<F>(
 #[inline]
 fn pair_geometry(
     i: usize,
-    kernel: &CubicSpline,
+    kernel: &GradientTable,
     fluid: &FluidParticles,
     neighbors: &[u32],
     gradients: &mut [Real],
@@ -1234,7 +1237,7 @@ fn pair_geometry(
         let dy = yi - fluid.y[index];
         // No range test: the kernel derivative is zero beyond 2h, so the skin's pairs add exact
         // zeros here, and the branch-free packing below drops them (the test is unpredictable).
-        let grad = kernel.derivative_over_distance((dx * dx + dy * dy).sqrt());
+        let grad = kernel.at(dx * dx + dy * dy);
         let v_dot_r = (vxi - fluid.vx[index]) * dx + (vyi - fluid.vy[index]) * dy;
         density_rate += fluid.mass[index] * v_dot_r * grad;
         gradients[count] = grad;
