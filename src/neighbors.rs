@@ -232,7 +232,9 @@ impl NeighborList {
                     let ranges = cells.candidate_ranges(x, y);
                     let candidates: usize = ranges.iter().map(|r| r.len()).sum();
                     if block.indices.len() < count + candidates {
-                        block.indices.resize(2 * (count + candidates), 0);
+                        // A quarter of slack: blocks grow rarely, and their copy of the pairs
+                        // is most of the lists' memory.
+                        block.indices.resize((count + candidates) * 5 / 4, 0);
                     }
                     for range in ranges {
                         for &j in &sorted[range] {
