@@ -213,6 +213,21 @@ fn bench_prints_a_well_formed_row() {
 }
 
 #[test]
+fn thread_counts_are_checked() {
+    // A list is the bench's (thread counts to time); every other command takes one count.
+    for (args, expected) in [
+        (&["run", "--threads", "1,2"][..], "one count"),
+        (&["run", "--threads", "0"][..], "at least 1"),
+        (&["bench", "--threads", "1,0"][..], "at least 1"),
+    ] {
+        let out = slosh(args);
+        assert!(!out.status.success(), "{args:?} was accepted");
+        let message = String::from_utf8_lossy(&out.stderr);
+        assert!(message.contains(expected), "{args:?}: {message}");
+    }
+}
+
+#[test]
 fn sweep_refuses_bad_frequency_lists() {
     for (args, expected) in [
         (&["sweep", "--range", "1:2"][..], "FROM:TO:COUNT"),
