@@ -97,6 +97,10 @@ enum Command {
         /// Also write the table as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Instead of the table, time the whole default sweep (the paper's 32 frequencies,
+        /// default windows, all cores) in a temporary folder: the sweep's speed target.
+        #[arg(long, conflicts_with_all = ["particles", "sim_time", "warmup_steps"])]
+        sweep: bool,
     },
     /// One benchmark configuration in this process (used by `bench` to measure peak memory).
     #[command(hide = true)]
@@ -194,10 +198,25 @@ fn main() -> Result<()> {
         ),
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
         Command::Bench {
+            sweep: true, csv, ..
+        } => {
+            if cli.threads.len() > 1 {
+                bail!("--sweep times the sweep on one thread pool: give --threads one count");
+            }
+            if let Some(&threads) = cli.threads.first() {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build_global()
+                    .context("setting up the thread pool")?;
+            }
+            bench_sweep(csv.as_deref())
+        }
+        Command::Bench {
             particles,
             sim_time,
             warmup_steps,
             csv,
+            sweep: false,
         } => bench(
             &particles,
             if cli.threads.is_empty() {
@@ -386,6 +405,25 @@ struct SweepBars {
     running: std::sync::Mutex<Vec<(Real, ProgressBar)>>,
 }
 
+impl SweepBars {
+    /// The overall bar for `count` frequencies; lines are added as frequencies start.
+    fn new(count: usize) -> Self {
+        let multi = indicatif::MultiProgress::new();
+        let overall = multi.add(ProgressBar::new(count as u64));
+        overall.set_style(
+            ProgressStyle::with_template(
+                "sweep {bar:40} {pos}/{len} frequencies [{elapsed_precise}, eta {eta}]",
+            )
+            .expect("valid template"),
+        );
+        Self {
+            multi,
+            overall,
+            running: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+}
+
 impl slosh::sweep::SweepObserver for SweepBars {
     fn started(&self, omega: Real, _end: Real) {
         let bar = self.multi.add(ProgressBar::new(1000));
@@ -476,19 +514,7 @@ fn sweep(
                 .min_by(|a, b| (a - target).abs().total_cmp(&(b - target).abs()))
         })
         .collect();
-    let multi = indicatif::MultiProgress::new();
-    let overall = multi.add(ProgressBar::new(omegas.len() as u64));
-    overall.set_style(
-        ProgressStyle::with_template(
-            "sweep {bar:40} {pos}/{len} frequencies [{elapsed_precise}, eta {eta}]",
-        )
-        .expect("valid template"),
-    );
-    let bars = SweepBars {
-        multi,
-        overall,
-        running: std::sync::Mutex::new(Vec::new()),
-    };
+    let bars = SweepBars::new(omegas.len());
     let started = Instant::now();
     let outcome = slosh::sweep::run_sweep(
         &case,
@@ -640,6 +666,48 @@ fn bench(
     if let Some(path) = csv {
         std::fs::write(path, rows.join("\n") + "\n")
             .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// Times the whole default sweep in a fresh temporary folder and prints one row.
+fn bench_sweep(csv: Option<&Path>) -> Result<()> {
+    let case = Case::paper();
+    let omegas = slosh::sweep::paper_omegas();
+    let dir = std::env::temp_dir().join(format!("slosh-bench-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let folder = slosh::sweep::SweepFolder::open(&dir, &case)?;
+    let simulated: Real = omegas
+        .iter()
+        .map(|&omega| {
+            let (c, _) = slosh::sweep::frequency_case(&case, omega, 1.0);
+            c.motion.periods * c.period()
+        })
+        .sum::<Real>()
+        + case.run.settling_time;
+    let bars = SweepBars::new(omegas.len());
+    let started = Instant::now();
+    let outcome = slosh::sweep::run_sweep(&case, &omegas, 1.0, &folder, true, &[], &bars);
+    let wall = started.elapsed().as_secs_f64();
+    bars.overall.finish_and_clear();
+    let _ = std::fs::remove_dir_all(&dir);
+    let outcome = outcome?;
+    let steps: u64 = outcome.results.iter().map(|r| r.steps).sum();
+    let threads = rayon::current_num_threads();
+    println!(
+        "default sweep: {} frequencies, {steps} steps, {simulated:.1} simulated s (settling once), {wall:.1} wall s ({:.1} min) on {threads} threads",
+        outcome.results.len(),
+        wall / 60.0
+    );
+    if let Some(path) = csv {
+        std::fs::write(
+            path,
+            format!(
+                "frequencies,steps,simulated_s,wall_s,threads\n{},{steps},{simulated:.3},{wall:.3},{threads}\n",
+                outcome.results.len()
+            ),
+        )
+        .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
 }

@@ -219,6 +219,11 @@ fn thread_counts_are_checked() {
         (&["run", "--threads", "1,2"][..], "one count"),
         (&["run", "--threads", "0"][..], "at least 1"),
         (&["bench", "--threads", "1,0"][..], "at least 1"),
+        (&["bench", "--sweep", "--threads", "1,2"][..], "one count"),
+        (
+            &["bench", "--sweep", "--particles", "300"][..],
+            "cannot be used with",
+        ),
     ] {
         let out = slosh(args);
         assert!(!out.status.success(), "{args:?} was accepted");
