@@ -153,12 +153,23 @@ fn main() -> Result<()> {
             cli.threads
         );
     }
-    if let (false, Some(&threads)) = (is_bench, cli.threads.first()) {
+    let sweep_bench = matches!(cli.command, Command::Bench { sweep: true, .. });
+    if sweep_bench && cli.threads.len() > 1 {
+        bail!("--sweep times the sweep on one thread pool: give --threads one count");
+    }
+    if let (false, Some(&threads)) = (is_bench && !sweep_bench, cli.threads.first()) {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build_global()
             .context("setting up the thread pool")?;
     }
+    // The command itself runs on a worker of the pool: its parallel loops then start on the
+    // calling thread instead of handing every loop over to the pool and waiting for it.
+    rayon::scope(move |_| dispatch(cli))
+}
+
+/// Runs the parsed command.
+fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run {
             case,
@@ -199,18 +210,7 @@ fn main() -> Result<()> {
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
         Command::Bench {
             sweep: true, csv, ..
-        } => {
-            if cli.threads.len() > 1 {
-                bail!("--sweep times the sweep on one thread pool: give --threads one count");
-            }
-            if let Some(&threads) = cli.threads.first() {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build_global()
-                    .context("setting up the thread pool")?;
-            }
-            bench_sweep(csv.as_deref())
-        }
+        } => bench_sweep(csv.as_deref()),
         Command::Bench {
             particles,
             sim_time,
