@@ -117,8 +117,13 @@ impl GradientTable {
     #[inline]
     pub fn at(&self, distance_squared: Real) -> Real {
         let position = (distance_squared * self.inverse_step).min(Self::INTERVALS as Real);
-        let k = position as usize;
-        let fraction = position - k as Real;
+        // floor(position) without a saturating float-to-integer conversion: adding 1.5·2^52
+        // rounds position − ½ to an integer held in the low mantissa bits (position is in
+        // [0, INTERVALS]; at a tie the interval below is taken with fraction 1, the same value).
+        const SHIFT: Real = 6_755_399_441_055_744.0;
+        let shifted = (position - 0.5) + SHIFT;
+        let k = (shifted.to_bits() & 0x3fff) as usize;
+        let fraction = position - (shifted - SHIFT);
         let (low, high) = (self.values[k], self.values[k + 1]);
         low + fraction * (high - low)
     }
