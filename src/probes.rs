@@ -58,18 +58,24 @@ pub fn gauge_elevation(simulation: &Simulation, case: &Case, tank_x: Real) -> Re
         let point = pose.to_earth([tank_x, case.tank.bottom_above_axis + height]);
         shepard(simulation, point, &|_| 0.0).1
     };
-    let mut elevation = 0.0;
+    last_half_crossing(steps, step, fraction_at)
+}
+
+/// The farthest s = k·step (k ≤ `steps`) where `fraction_at(s)` falls through ½, refined
+/// linearly between the two samples around it; 0 when it never does.
+fn last_half_crossing(steps: usize, step: Real, fraction_at: impl Fn(Real) -> Real) -> Real {
+    let mut crossing = 0.0;
     let mut previous = fraction_at(0.0);
     for k in 1..=steps {
-        let height = k as Real * step;
-        let current = fraction_at(height);
+        let s = k as Real * step;
+        let current = fraction_at(s);
         if previous >= 0.5 && current < 0.5 {
             let w = (previous - 0.5) / (previous - current);
-            elevation = height - step + w * step;
+            crossing = s - step + w * step;
         }
         previous = current;
     }
-    elevation
+    crossing
 }
 
 /// Position of a surge front along the tank bottom (m from the left wall): the farthest point
@@ -88,17 +94,7 @@ pub fn front_position(simulation: &Simulation, case: &Case) -> Real {
         ];
         shepard(simulation, pose.to_earth(tank), &|_| 0.0).1
     };
-    let mut front = 0.0;
-    let mut previous = fraction_at(0.0);
-    for k in 1..=steps {
-        let distance = k as Real * step;
-        let current = fraction_at(distance);
-        if previous >= 0.5 && current < 0.5 {
-            front = distance - step + (previous - 0.5) / (previous - current) * step;
-        }
-        previous = current;
-    }
-    front
+    last_half_crossing(steps, step, fraction_at)
 }
 
 /// Header of `gauges.csv` for the case's gauges and probes.
