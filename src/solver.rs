@@ -799,20 +799,29 @@ impl Simulation {
         self.boundary.place(&pose);
         self.update_lists(false);
         let mut forces = vec![[0.0; 2]; self.boundary.len()];
+        let b = &self.boundary;
+        self.for_each_wall_reaction(|a, force| {
+            // The reaction: the liquid pushes the wall along −n.
+            forces[a][0] -= force * b.nx[a];
+            forces[a][1] -= force * b.ny[a];
+        });
+        forces
+    }
+
+    /// Calls `visit(a, F)` for every fluid-wall pair in range, in a fixed order: F (N/m) is the
+    /// magnitude of the liquid's push on boundary particle a along −n, m_i times the repulsion
+    /// of eqs. (9)-(11), with the current lists and wall placement.
+    fn for_each_wall_reaction(&self, mut visit: impl FnMut(usize, Real)) {
         let (f, b) = (&self.fluid, &self.boundary);
         for i in 0..f.len() {
             for &a in self.wall_neighbors.of(i) {
                 let a = a as usize;
-                let Some((acceleration, _)) = b.repulsion(&self.physics.wall, a, f.x[i], f.y[i])
-                else {
-                    continue;
-                };
-                // The reaction: the liquid pushes the wall along −n.
-                forces[a][0] -= f.mass[i] * acceleration * b.nx[a];
-                forces[a][1] -= f.mass[i] * acceleration * b.ny[a];
+                if let Some((acceleration, _)) = b.repulsion(&self.physics.wall, a, f.x[i], f.y[i])
+                {
+                    visit(a, f.mass[i] * acceleration);
+                }
             }
         }
-        forces
     }
 
     /// The pressure the wall feels (Pa) at `tank_point`, when that point lies on a wall (within
@@ -859,21 +868,8 @@ impl Simulation {
         if total_weight == 0.0 {
             return None;
         }
-        let f = &self.fluid;
         let mut weighted = 0.0;
-        for i in 0..f.len() {
-            for &a in self.wall_neighbors.of(i) {
-                let a = a as usize;
-                let w = weight(a);
-                if w == 0.0 {
-                    continue;
-                }
-                if let Some((acceleration, _)) = b.repulsion(&self.physics.wall, a, f.x[i], f.y[i])
-                {
-                    weighted += w * f.mass[i] * acceleration / b.spacing[a];
-                }
-            }
-        }
+        self.for_each_wall_reaction(|a, force| weighted += weight(a) * force / b.spacing[a]);
         Some(weighted / total_weight)
     }
 
