@@ -106,7 +106,7 @@ impl BoundaryParticles {
         let rotation = pose.rotation();
         for k in 0..self.len() {
             let p = rotation.to_earth([self.tank_x[k], self.tank_y[k]]);
-            let n = rotation.to_earth([self.tank_nx[k], self.tank_ny[k]]);
+            let n = rotation.rotate([self.tank_nx[k], self.tank_ny[k]]);
             self.x[k] = p[0];
             self.y[k] = p[1];
             self.nx[k] = n[0];
@@ -191,6 +191,35 @@ mod tests {
                 "particle {k}"
             );
             assert!(b.spacing[k] <= 0.003);
+        }
+    }
+
+    #[test]
+    fn normals_stay_unit_and_rotate_with_a_swayed_rolled_tank() {
+        let tank = TankShape {
+            breadth: 0.6,
+            height: 0.3,
+            bottom_above_axis: -0.15,
+        };
+        let mut b = BoundaryParticles::for_tank(&tank, 0.01, false);
+        let pose = Pose {
+            angle: 0.1,
+            offset: [0.05, -0.02],
+            ..Pose::UPRIGHT
+        };
+        b.place(&pose);
+        let (sin, cos) = (0.1 as Real).sin_cos();
+        for k in 0..b.len() {
+            // Directions only rotate: the sway and heave of the axis must not shift them.
+            let (tx, ty) = (b.tank_nx[k], b.tank_ny[k]);
+            assert!(
+                (b.nx[k] - (cos * tx - sin * ty)).abs() < 1e-12,
+                "particle {k}"
+            );
+            assert!(
+                (b.ny[k] - (sin * tx + cos * ty)).abs() < 1e-12,
+                "particle {k}"
+            );
         }
     }
 
