@@ -4,7 +4,8 @@
 use crate::Real;
 
 /// Contribution of one fluid particle i to the loads: the sum over boundary particles a of the
-/// force F_ia of a on i and of its moment r_a × F_ia, r_a from the roll axis (earth frame).
+/// force F_ia of a on i and of its moment r_a × F_ia, r_a from the earth origin (earth frame);
+/// `Loads::total` moves the moment to the roll axis.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BoundaryReaction {
     /// Σ_a F_ia, x (N/m: force per unit width on the liquid).
@@ -29,18 +30,41 @@ pub struct Loads {
 
 impl Loads {
     /// Totals the per-particle reactions in index order, so the sum is the same for any thread
-    /// count. The liquid's load on the tank is the opposite of the walls' force on the liquid.
-    pub fn total(reactions: impl IntoIterator<Item = BoundaryReaction>) -> Loads {
+    /// count, with the moment taken about the roll axis at the earth point `axis` (it moves
+    /// with sway and heave): Σ (r_a − axis) × F_a = Σ r_a × F_a − axis × Σ F_a. The liquid's
+    /// load on the tank is the opposite of the walls' force on the liquid.
+    pub fn total(reactions: impl IntoIterator<Item = BoundaryReaction>, axis: [Real; 2]) -> Loads {
         let mut sum = BoundaryReaction::default();
         for r in reactions {
             sum.force_x += r.force_x;
             sum.force_y += r.force_y;
             sum.moment += r.moment;
         }
+        let moment_about_axis = sum.moment - (axis[0] * sum.force_y - axis[1] * sum.force_x);
         Loads {
-            moment: -sum.moment,
+            moment: -moment_about_axis,
             force_x: -sum.force_x,
             force_y: -sum.force_y,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moment_is_taken_about_the_moving_axis() {
+        // A single downward force of 1 N/m on the liquid applied at x = 0.3 m about the
+        // origin; the axis has swayed to x = 0.1 m, so the arm is 0.2 m.
+        let reaction = BoundaryReaction {
+            force_x: 0.0,
+            force_y: -1.0,
+            moment: 0.3 * -1.0,
+        };
+        let loads = Loads::total([reaction], [0.1, 0.05]);
+        // The liquid pushes the tank up by 1 N/m at 0.2 m right of the axis: +0.2 N·m/m.
+        assert!((loads.moment - 0.2).abs() < 1e-15, "{}", loads.moment);
+        assert_eq!((loads.force_x, loads.force_y), (0.0, 1.0));
     }
 }

@@ -684,7 +684,7 @@ impl Simulation {
                     *py = vy + half * r.ay;
                 });
         }
-        let (end_loads, nearest) = self.force_pass(true);
+        let (end_loads, nearest) = self.force_pass(&end_pose, true);
         self.last_loads = end_loads;
         self.last_nearest_wall = nearest;
         // Kick with a^{n+1}, and the settling's velocity relaxation.
@@ -996,7 +996,7 @@ impl Simulation {
         self.boundary.place(pose);
         self.update_lists(allow_permute);
         self.geometry_pass();
-        self.force_pass(false)
+        self.force_pass(pose, false)
     }
 
     /// Kernel gradients of every listed pair at the current positions, and the continuity rates
@@ -1044,7 +1044,7 @@ impl Simulation {
     /// distance.
     /// With `predicted_velocities`, the viscosity uses `start_vx`, `start_vy` instead of the
     /// particles' velocities.
-    fn force_pass(&mut self, predicted_velocities: bool) -> (Loads, Real) {
+    fn force_pass(&mut self, pose: &Pose, predicted_velocities: bool) -> (Loads, Real) {
         debug_assert!(self.gradients_current);
         let eos = self.physics.eos;
         (
@@ -1091,7 +1091,7 @@ impl Simulation {
                     out,
                 )
             });
-        let loads = Loads::total(self.rates.iter().map(|r| r.reaction));
+        let loads = Loads::total(self.rates.iter().map(|r| r.reaction), pose.offset);
         let nearest = self
             .rates
             .iter()
