@@ -60,7 +60,7 @@ mod tests {
         let reaction = BoundaryReaction {
             force_x: 0.0,
             force_y: -1.0,
-            moment: 0.3 * -1.0,
+            moment: -0.3,
         };
         let loads = Loads::total([reaction], [0.1, 0.05]);
         // The liquid pushes the tank up by 1 N/m at 0.2 m right of the axis: +0.2 N·m/m.
