@@ -78,23 +78,102 @@ fn last_half_crossing(steps: usize, step: Real, fraction_at: impl Fn(Real) -> Re
     crossing
 }
 
-/// Position of a surge front along the tank bottom (m from the left wall): the farthest point
-/// of the line one particle spacing above the bottom where the kernel-interpolated volume
-/// fraction is still ½ or more (the gauges' free-surface test laid along the floor), found on
-/// steps of dp/4 and refined linearly. Particles thrown ahead of the surge do not count.
+/// Smallest cluster that counts as liquid body for the surge front: fragments of film count,
+/// drops of one to three particles thrown ahead (spray) do not.
+const FRONT_CLUSTER: usize = 4;
+
+/// Position of a surge front (m from the left wall, along the tank): the farthest particle of
+/// any cluster of at least `FRONT_CLUSTER` particles linked by distances below 2h (particles
+/// that interact), plus dp/2 so that the resting column reads its width. This is the leading
+/// edge the experiments read off photographs. It does not jump back when a thin tip floats
+/// above the floor or loses a drop, which a fluid-fraction test along the floor did (±10%
+/// between samples).
 pub fn front_position(simulation: &Simulation, case: &Case) -> Real {
     let pose = simulation.pose_at(simulation.time());
-    let dp = case.sph.particle_spacing;
-    let step = 0.25 * dp;
-    let steps = (case.tank.breadth / step).ceil() as usize;
-    let fraction_at = |distance: Real| {
-        let tank = [
-            distance - 0.5 * case.tank.breadth,
-            case.tank.bottom_above_axis + dp,
-        ];
-        shepard(simulation, pose.to_earth(tank), &|_| 0.0).1
+    let rotation = pose.rotation();
+    let f = &simulation.fluid;
+    let (x, y): (Vec<Real>, Vec<Real>) = (0..f.len())
+        .map(|k| {
+            let [x, y] = rotation.to_tank([f.x[k], f.y[k]]);
+            (x, y)
+        })
+        .unzip();
+    let link = simulation.kernel().support_radius();
+    match farthest_in_clusters(&x, &y, link, FRONT_CLUSTER) {
+        Some(k) => x[k] + 0.5 * case.sph.particle_spacing + 0.5 * case.tank.breadth,
+        None => 0.0,
+    }
+}
+
+/// Index of the largest-x point among the clusters of at least `min_size` points, points being
+/// in one cluster when a chain of distances below `link` joins them; None when no cluster is
+/// that large. A grid of `link`-sized cells keeps the search linear in the number of points.
+fn farthest_in_clusters(x: &[Real], y: &[Real], link: Real, min_size: usize) -> Option<usize> {
+    let n = x.len();
+    if n == 0 {
+        return None;
+    }
+    let min = |v: &[Real]| v.iter().cloned().fold(Real::INFINITY, Real::min);
+    let max = |v: &[Real]| v.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
+    let (x0, y0) = (min(x), min(y));
+    let columns = ((max(x) - x0) / link) as usize + 1;
+    let rows = ((max(y) - y0) / link) as usize + 1;
+    let cell_of = |k: usize| {
+        let (i, j) = (((x[k] - x0) / link) as usize, ((y[k] - y0) / link) as usize);
+        (i.min(columns - 1), j.min(rows - 1))
     };
-    last_half_crossing(steps, step, fraction_at)
+    // Counting sort of the points by cell.
+    let mut starts = vec![0usize; columns * rows + 1];
+    for k in 0..n {
+        let (i, j) = cell_of(k);
+        starts[j * columns + i + 1] += 1;
+    }
+    for c in 0..columns * rows {
+        starts[c + 1] += starts[c];
+    }
+    let mut fill = starts.clone();
+    let mut sorted = vec![0usize; n];
+    for k in 0..n {
+        let (i, j) = cell_of(k);
+        sorted[fill[j * columns + i]] = k;
+        fill[j * columns + i] += 1;
+    }
+    let link_squared = link * link;
+    let mut visited = vec![false; n];
+    let mut stack = Vec::new();
+    let mut farthest: Option<usize> = None;
+    for seed in 0..n {
+        if visited[seed] {
+            continue;
+        }
+        visited[seed] = true;
+        stack.push(seed);
+        let (mut size, mut tip) = (0, seed);
+        while let Some(k) = stack.pop() {
+            size += 1;
+            if x[k] > x[tip] {
+                tip = k;
+            }
+            let (i, j) = cell_of(k);
+            for cj in j.saturating_sub(1)..=(j + 1).min(rows - 1) {
+                for ci in i.saturating_sub(1)..=(i + 1).min(columns - 1) {
+                    let cell = cj * columns + ci;
+                    for &other in &sorted[starts[cell]..starts[cell + 1]] {
+                        let distance_squared =
+                            (x[other] - x[k]).powi(2) + (y[other] - y[k]).powi(2);
+                        if !visited[other] && distance_squared < link_squared {
+                            visited[other] = true;
+                            stack.push(other);
+                        }
+                    }
+                }
+            }
+        }
+        if size >= min_size && farthest.map_or(true, |f| x[tip] > x[f]) {
+            farthest = Some(tip);
+        }
+    }
+    farthest
 }
 
 /// Header of `gauges.csv` for the case's gauges and probes.
@@ -119,4 +198,42 @@ pub fn row(simulation: &Simulation, case: &Case) -> Vec<Real> {
             .map(|p| probe_pressure(simulation, [p.x, p.y])),
     );
     values
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A block of `columns` × `rows` points spaced 1 apart from (x0, 0).
+    fn block(x0: Real, columns: usize, rows: usize) -> (Vec<Real>, Vec<Real>) {
+        (0..columns * rows)
+            .map(|k| (x0 + (k % columns) as Real, (k / columns) as Real))
+            .unzip()
+    }
+
+    #[test]
+    fn the_front_is_the_body_not_the_spray() {
+        let (mut x, mut y) = block(0.0, 10, 5);
+        // A three-point drop well ahead, and a lone point farther still.
+        x.extend([20.0, 20.5, 21.0, 30.0]);
+        y.extend([0.0, 0.0, 0.0, 0.0]);
+        let front = farthest_in_clusters(&x, &y, 1.5, 4).unwrap();
+        assert_eq!(x[front], 9.0);
+    }
+
+    #[test]
+    fn a_thin_attached_film_counts_to_its_tip() {
+        let (mut x, mut y) = block(0.0, 10, 5);
+        // A film one point thick running on from the block, with a 1.4 gap below the link.
+        x.extend((0..8).map(|k| 10.4 + 1.4 * k as Real));
+        y.extend([0.0; 8]);
+        let front = farthest_in_clusters(&x, &y, 1.5, 4).unwrap();
+        assert!((x[front] - (10.4 + 1.4 * 7.0)).abs() < 1e-12);
+        // A four-point fragment detached from it still counts: it is liquid, not spray.
+        x.extend([40.0, 41.0, 42.0, 43.0]);
+        y.extend([0.0; 4]);
+        let front = farthest_in_clusters(&x, &y, 1.5, 4).unwrap();
+        assert_eq!(x[front], 43.0);
+        assert_eq!(farthest_in_clusters(&x, &y, 1.5, 100), None);
+    }
 }

@@ -22,9 +22,22 @@ fn dam_break_front_follows_martin_and_moyce() {
     let simulated = run_validation(&case).expect("the dam break runs");
     let data = read_data(case.comparisons[0].data);
     let front = |t: f64| at(&simulated.curves[0], t);
-    // Early on the model runs ahead: the experiment's gate was still lifting and the
-    // repulsive floor is free-slip. At T = 2 the front is ~17% ahead (README), beyond the
-    // issue's 15%, so that bound is not claimed here; the lead must stay below 25%.
+    // The front is the leading edge of the liquid body: until it reaches the far wall (16a
+    // away) it never moves back by more than a particle spacing (dp = a/20).
+    for pair in simulated.curves[0].windows(2) {
+        assert!(
+            pair[1].1 > pair[0].1 - 1.0 / 20.0,
+            "front moved back from Z/a {:.3} to {:.3} at T = {:.3}",
+            pair[0].1,
+            pair[1].1,
+            pair[1].0
+        );
+    }
+    // Early on the model runs ahead: 19% at T = 2, at 20, 40 and 80 particles across and with
+    // the sound speed, viscosity, boundary placement or integrator changed
+    // (docs/validation.md). It is the model's, not the resolution's: the experiment's gate
+    // was still lifting and the repulsive floor is free-slip. The 15% is therefore
+    // not claimed here; the lead must stay below 25%.
     let early = front(2.0) / at(&data, 2.0) - 1.0;
     assert!(
         early > 0.0 && early < 0.25,
@@ -59,6 +72,17 @@ fn validate_writes_a_report() {
     assert!(rms.is_finite() && rms >= 0.0);
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("<img src=\"koshizuka_oka_front.png\"") && html.ends_with("</html>\n"));
+    // The simulated curve is written next to its figure, one row per output sample.
+    let curve = std::fs::read_to_string(out.join("koshizuka_oka_front.csv")).unwrap();
+    let samples: Vec<Vec<f64>> = curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(samples.len() > 100 && samples.iter().all(|r| r.len() == 2));
+    // The first sample is one step after release: the column is still L wide (the toe has
+    // moved well under a particle spacing, L/20).
+    assert!((samples[0][1] - 1.0).abs() < 0.01, "{:?}", samples[0]);
     let png = std::fs::read(out.join("koshizuka_oka_front.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let _ = std::fs::remove_dir_all(&out);
