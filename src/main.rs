@@ -112,8 +112,9 @@ enum Command {
         #[arg(long)]
         warmup_steps: u64,
     },
-    /// The validation suite: each case next to its digitised experiment; figures,
-    /// validation.csv (one error figure per comparison) and index.html in the output folder.
+    /// The validation suite: each case next to its digitised experiment; per comparison a
+    /// figure and the simulated curve (CSV), validation.csv (one error figure per comparison)
+    /// and index.html in the output folder.
     Validate {
         /// Run only this case (`--list` shows the names).
         #[arg(long = "case")]
@@ -121,6 +122,10 @@ enum Command {
         /// List the cases and stop.
         #[arg(long)]
         list: bool,
+        /// Particle spacing divided by this factor in every case (2: twice as many particles
+        /// across, about 8 times the run time), for convergence checks.
+        #[arg(long, default_value_t = 1.0)]
+        refine: Real,
         /// Output folder.
         #[arg(long, default_value = "slosh-validation")]
         out: PathBuf,
@@ -239,7 +244,12 @@ fn dispatch(cli: Cli) -> Result<()> {
             println!("{}", row.to_csv());
             Ok(())
         }
-        Command::Validate { only, list, out } => validate(only.as_deref(), list, &out),
+        Command::Validate {
+            only,
+            list,
+            refine,
+            out,
+        } => validate(only.as_deref(), list, refine, &out),
         Command::Case => {
             print!("{DEFAULT_CASE_TOML}");
             Ok(())
@@ -712,7 +722,10 @@ fn bench_sweep(csv: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
-fn validate(only: Option<&str>, list: bool, out: &Path) -> Result<()> {
+fn validate(only: Option<&str>, list: bool, refine: Real, out: &Path) -> Result<()> {
+    if !(refine.is_finite() && refine > 0.0) {
+        bail!("--refine must be a positive number (particles across each length), got {refine}");
+    }
     let suite = slosh::validate::suite();
     if list {
         for c in &suite {
@@ -730,14 +743,8 @@ fn validate(only: Option<&str>, list: bool, out: &Path) -> Result<()> {
         }
         None => suite,
     };
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let mut csv =
-        String::from("case,comparison,data_file,metric,value,points_compared,wall_seconds\n");
-    let mut html = String::from(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>slosh validation</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto}img{max-width:100%}td,th{padding:2px 8px;text-align:left}</style></head><body>\n<h1>slosh validation</h1>\n",
-    );
-    html.push_str(&format!("<p>slosh {}. Each figure: the simulation (line) and the digitised experiment (triangles). The error is the RMS difference at the measured times, in the units of the data.</p>\n<table><tr><th>case</th><th>comparison</th><th>RMS error</th><th>points</th></tr>\n", env!("CARGO_PKG_VERSION")));
-    let mut sections = String::new();
+    let cases: Vec<_> = cases.into_iter().map(|c| c.refined(refine)).collect();
+    let mut report = slosh::validate::Report::new(out)?;
     for c in &cases {
         let bar = ProgressBar::new_spinner();
         bar.set_message(format!("validating {}", c.name));
@@ -747,48 +754,14 @@ fn validate(only: Option<&str>, list: bool, out: &Path) -> Result<()> {
         bar.finish_and_clear();
         let simulated = result.with_context(|| format!("validation case {}", c.name))?;
         let wall = started.elapsed().as_secs_f64();
-        sections.push_str(&format!(
-            "<h2>{}</h2>\n<p>{}</p>\n<p><em>Assumptions:</em> {}</p>\n",
-            c.name, c.title, c.assumptions
-        ));
-        for (k, comparison) in c.comparisons.iter().enumerate() {
-            let data = slosh::validate::read_data(comparison.data);
-            let (rms, points) = slosh::validate::rms_error(&data, &simulated.curves[k]);
-            let stem = out.join(format!("{}_{}", c.name, comparison.name));
-            slosh::report::draw_comparison(
-                &stem,
-                &format!("{}: {}", c.name, comparison.name),
-                comparison.labels,
-                &simulated.curves[k],
-                &data,
-            )?;
-            csv.push_str(&format!(
-                "{},{},{},rms_{},{:.5},{},{:.1}\n",
-                c.name,
-                comparison.name,
-                comparison.data_file,
-                comparison.labels.1.replace(',', ";"),
-                rms,
-                points,
-                wall
-            ));
-            html.push_str(&format!(
-                "<tr><td>{}</td><td>{}</td><td>{:.4} ({})</td><td>{}</td></tr>\n",
-                c.name, comparison.name, rms, comparison.labels.1, points
-            ));
-            let image = format!("{}_{}.png", c.name, comparison.name);
-            sections.push_str(&format!("<p><img src=\"{image}\" alt=\"{image}\"></p>\n"));
+        for row in report.add(c, &simulated, wall)? {
             println!(
                 "{:<22} {:<10} RMS error {:.4} ({}) over {} points [{:.1} s]",
-                c.name, comparison.name, rms, comparison.labels.1, points, wall
+                c.name, row.comparison, row.rms, row.units, row.points, wall
             );
         }
     }
-    html.push_str("</table>\n");
-    html.push_str(&sections);
-    html.push_str("</body></html>\n");
-    std::fs::write(out.join("validation.csv"), csv)?;
-    std::fs::write(out.join("index.html"), html)?;
-    println!("report: {}", out.join("index.html").display());
+    let index = report.finish()?;
+    println!("report: {}", index.display());
     Ok(())
 }

@@ -3,9 +3,11 @@
 
 use crate::case::{Case, GaugeSection, HarmonicSection, ProbeSection};
 use crate::motion::Dof;
+use crate::report::{draw_comparison, ReportError};
 use crate::run::{run_motion, settle, Observer, RunError, Sample, Silent};
 use crate::solver::Simulation;
 use crate::{Real, GRAVITY};
+use std::path::{Path, PathBuf};
 
 /// What a comparison measures in the simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,6 +129,16 @@ fn sloshing(breadth: Real, height: Real, depth: Real, rows: Real) -> Case {
     case.motion.roll_amplitude_deg = 0.0;
     case.run.settling_time = 1.0;
     case
+}
+
+impl ValidationCase {
+    /// The case with its particle spacings divided by `factor` (more particles across), for
+    /// convergence checks; the sound speed and everything else unchanged.
+    pub fn refined(mut self, factor: Real) -> Self {
+        self.case.sph.particle_spacing /= factor;
+        self.case.sph.boundary_spacing /= factor;
+        self
+    }
 }
 
 /// Every case of the suite, at a resolution that fits a laptop.
@@ -434,5 +446,143 @@ pub fn rms_error(data: &[(Real, Real)], simulated: &[(Real, Real)]) -> (Real, us
         (Real::NAN, 0)
     } else {
         ((sum / count as Real).sqrt(), count)
+    }
+}
+
+/// A failure while writing the validation report.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidationReportError {
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Figure(#[from] ReportError),
+    /// A file or the folder could not be written.
+    #[error("writing {path}: {source}")]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// One comparison's error, as written to `validation.csv`.
+#[derive(Debug, Clone)]
+pub struct ErrorRow {
+    /// The comparison's name.
+    pub comparison: &'static str,
+    /// RMS difference at the measured times, in the data's units.
+    pub rms: Real,
+    /// Measured points compared.
+    pub points: usize,
+    /// The data's units (its value-axis label).
+    pub units: &'static str,
+}
+
+/// The report folder: per comparison a figure (PNG and SVG) and the simulated curve (CSV), then
+/// `validation.csv` and `index.html` at `finish`.
+#[derive(Debug)]
+pub struct Report {
+    out: PathBuf,
+    csv: String,
+    table: String,
+    sections: String,
+}
+
+fn write(path: PathBuf, text: &str) -> Result<(), ValidationReportError> {
+    std::fs::write(&path, text).map_err(|source| ValidationReportError::Write { path, source })
+}
+
+impl Report {
+    /// Starts a report in `out` (created if missing).
+    pub fn new(out: &Path) -> Result<Self, ValidationReportError> {
+        std::fs::create_dir_all(out).map_err(|source| ValidationReportError::Write {
+            path: out.to_path_buf(),
+            source,
+        })?;
+        Ok(Self {
+            out: out.to_path_buf(),
+            csv: String::from(
+                "case,comparison,data_file,metric,value,points_compared,wall_seconds\n",
+            ),
+            table: String::new(),
+            sections: String::new(),
+        })
+    }
+
+    /// Adds one case's results (run in `wall_seconds`): writes its figures and curves and
+    /// returns the error of each comparison.
+    pub fn add(
+        &mut self,
+        case: &ValidationCase,
+        simulated: &Simulated,
+        wall_seconds: Real,
+    ) -> Result<Vec<ErrorRow>, ValidationReportError> {
+        self.sections.push_str(&format!(
+            "<h2>{}</h2>\n<p>{}</p>\n<p><em>Assumptions:</em> {}</p>\n",
+            case.name, case.title, case.assumptions
+        ));
+        let mut rows = Vec::new();
+        for (comparison, curve) in case.comparisons.iter().zip(&simulated.curves) {
+            let data = read_data(comparison.data);
+            let (rms, points) = rms_error(&data, curve);
+            let stem = self.out.join(format!("{}_{}", case.name, comparison.name));
+            draw_comparison(
+                &stem,
+                &format!("{}: {}", case.name, comparison.name),
+                comparison.labels,
+                curve,
+                &data,
+            )?;
+            let (time_label, value_label) = comparison.labels;
+            let mut text = format!(
+                "{},{}\n",
+                time_label.replace(',', ";"),
+                value_label.replace(',', ";")
+            );
+            for (t, value) in curve {
+                text.push_str(&format!("{t:.6},{value:.6}\n"));
+            }
+            write(PathBuf::from(format!("{}.csv", stem.display())), &text)?;
+            self.csv.push_str(&format!(
+                "{},{},{},rms_{},{:.5},{},{:.1}\n",
+                case.name,
+                comparison.name,
+                comparison.data_file,
+                value_label.replace(',', ";"),
+                rms,
+                points,
+                wall_seconds
+            ));
+            self.table.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td><td>{:.4} ({})</td><td>{}</td></tr>\n",
+                case.name, comparison.name, rms, value_label, points
+            ));
+            let image = format!("{}_{}.png", case.name, comparison.name);
+            self.sections
+                .push_str(&format!("<p><img src=\"{image}\" alt=\"{image}\"></p>\n"));
+            rows.push(ErrorRow {
+                comparison: comparison.name,
+                rms,
+                points,
+                units: value_label,
+            });
+        }
+        Ok(rows)
+    }
+
+    /// Writes `validation.csv` and `index.html`; returns the path of the latter.
+    pub fn finish(self) -> Result<PathBuf, ValidationReportError> {
+        let mut html = String::from(
+            "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>slosh validation</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:auto}img{max-width:100%}td,th{padding:2px 8px;text-align:left}</style></head><body>\n<h1>slosh validation</h1>\n",
+        );
+        html.push_str(&format!("<p>slosh {}. Each figure: the simulation (line) and the digitised experiment (triangles). The error is the RMS difference at the measured times, in the units of the data.</p>\n<table><tr><th>case</th><th>comparison</th><th>RMS error</th><th>points</th></tr>\n", env!("CARGO_PKG_VERSION")));
+        html.push_str(&self.table);
+        html.push_str("</table>\n");
+        html.push_str(&self.sections);
+        html.push_str("</body></html>\n");
+        write(self.out.join("validation.csv"), &self.csv)?;
+        let index = self.out.join("index.html");
+        write(index.clone(), &html)?;
+        Ok(index)
     }
 }

@@ -239,6 +239,8 @@ fn sweep_refuses_bad_frequency_lists() {
         (&["sweep", "--range", "1:2:0"][..], "COUNT"),
         (&["sweep", "--omegas", "1.0,-2.0"][..], "-2"),
         (&["sweep", "--window-scale", "0"][..], "--window-scale"),
+        (&["validate", "--refine", "0", "--list"][..], "--refine"),
+        (&["validate", "--refine", "NaN", "--list"][..], "got NaN"),
     ] {
         let out = slosh(args);
         assert!(!out.status.success(), "{args:?} was accepted");
