@@ -287,20 +287,24 @@ pub fn suite() -> Vec<ValidationCase> {
         x: -0.5 + 0.05,
     }];
     let bo = data!("pysph-sloshing/bouscasse_2013_series5_elevation.csv");
+    // SOURCE.md labels the time column t [s], but PySPH's st_bouscasse.py, where the block is
+    // used, plots it against t/T (T = 2π/ω = 3.0 s) up to t = 33 s, and the measured crests
+    // repeat every 0.99 units: once per forcing period. The suite reads it as t/T.
+    let period = 2.0 * std::f64::consts::PI / (1.231 * omega_1);
     cases.push(ValidationCase {
         name: "bouscasse",
         title: "Shallow-water sway sloshing (h/L = 0.03), elevation 0.05 m from the left wall: Bouscasse et al. 2013, series 5",
-        assumptions: "SOURCE.md gives no tank height (0.3 m used, closed) and no phase of the sway (sin ωt from rest assumed); the data cover 8.5-11 s only.",
+        assumptions: "SOURCE.md gives no tank height (0.3 m used, closed) and no phase of the sway (A sin ωt from rest assumed, as PySPH's st_bouscasse.py does). SOURCE.md labels the time column t [s], but the script the data come from plots them against t/T, T = 2π/ω = 3.0 s, and the measured crests repeat every 0.99 units, once per forcing period: the column is read as t/T (8.5-11 periods).",
         case: bouscasse,
-        duration: 11.0,
+        duration: 11.0 * period,
         comparisons: vec![Comparison {
             name: "elevation",
             data: bo.0,
             data_file: bo.1,
             measured: Measured::Gauge(0),
             scale: 1.0,
-            time_scale: 1.0,
-            labels: ("t (s)", "η (m)"),
+            time_scale: 1.0 / period,
+            labels: ("t/T", "η (m)"),
         }],
     });
     // Akyildiz & Unal 2006: pitch 4° at 2 rad/s, 75% of 0.62 m.
