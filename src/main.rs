@@ -12,6 +12,37 @@ use slosh::Real;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Writes to standard output like `print!`, but ends the process quietly when the reader has
+/// gone (`slosh … | head`), where `print!` would panic on the broken pipe.
+macro_rules! say_raw {
+    ($($arg:tt)*) => {{
+        use std::io::Write;
+        if let Err(error) = write!(std::io::stdout(), $($arg)*) {
+            exit_on_closed_output(error);
+        }
+    }};
+}
+
+/// `say_raw!` with a newline, as `println!`.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write;
+        if let Err(error) = writeln!(std::io::stdout(), $($arg)*) {
+            exit_on_closed_output(error);
+        }
+    }};
+}
+
+/// Ends the process quietly when standard output was closed by its reader; reports anything
+/// else on standard error.
+fn exit_on_closed_output(error: std::io::Error) {
+    if error.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("error: writing to standard output: {error}");
+    std::process::exit(1);
+}
+
 /// SPH simulation of liquid sloshing in a tank under forced roll: the liquid moment about the
 /// roll axis, its first-harmonic amplitude and phase lag.
 #[derive(Parser)]
@@ -241,7 +272,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             let case = slosh::bench::case_for(&Case::paper(), particles, sim_time);
             slosh::bench::validate(&case)?;
             let row = slosh::bench::bench_one(&case, warmup_steps)?;
-            println!("{}", row.to_csv());
+            say!("{}", row.to_csv());
             Ok(())
         }
         Command::Validate {
@@ -251,7 +282,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
         } => validate(only.as_deref(), list, refine, &out),
         Command::Case => {
-            print!("{DEFAULT_CASE_TOML}");
+            say_raw!("{DEFAULT_CASE_TOML}");
             Ok(())
         }
         Command::Analyze {
@@ -354,8 +385,8 @@ fn run(
     };
     let summary = summary_text(&result, case.motion.omega, started.elapsed().as_secs_f64());
     std::fs::write(out.join("summary.toml"), &summary)?;
-    print!("{summary}");
-    println!("# outputs in {}", out.display());
+    say_raw!("{summary}");
+    say!("# outputs in {}", out.display());
     Ok(())
 }
 
@@ -375,15 +406,15 @@ fn analyze(path: &Path, omega: Real, transient_periods: Real) -> Result<()> {
         omega,
         window,
     )?;
-    println!("omega_rad_per_s = {omega}");
-    println!("analysis_start_s = {:.6}", window.start);
-    println!("analysis_end_s = {:.6}", window.end);
-    println!("analysis_periods = {}", window.periods);
-    println!("moment_amplitude = {:.6e}", r.moment.amplitude);
-    println!("angle_amplitude = {:.6e}", r.angle.amplitude);
-    println!("phase_lag_deg = {:.3}", r.phase_lag.to_degrees());
-    println!("in_phase = {:.6e}", r.in_phase());
-    println!("counteracting = {:.6e}", r.counteracting());
+    say!("omega_rad_per_s = {omega}");
+    say!("analysis_start_s = {:.6}", window.start);
+    say!("analysis_end_s = {:.6}", window.end);
+    say!("analysis_periods = {}", window.periods);
+    say!("moment_amplitude = {:.6e}", r.moment.amplitude);
+    say!("angle_amplitude = {:.6e}", r.angle.amplitude);
+    say!("phase_lag_deg = {:.3}", r.phase_lag.to_degrees());
+    say!("in_phase = {:.6e}", r.in_phase());
+    say!("counteracting = {:.6e}", r.counteracting());
     Ok(())
 }
 
@@ -467,9 +498,11 @@ impl slosh::sweep::SweepObserver for SweepBars {
         self.overall.inc(1);
         let how = if computed { "computed" } else { "already done" };
         self.multi.suspend(|| {
-            println!(
+            say!(
                 "ω = {:.3} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
-                result.omega, result.amplitude_nm, result.phase_lag_deg
+                result.omega,
+                result.amplitude_nm,
+                result.phase_lag_deg
             )
         });
     }
@@ -546,7 +579,7 @@ fn sweep(
             return Err(error.into());
         }
     };
-    println!(
+    say!(
         "{} frequencies computed, {} already done, in {:.1} s",
         outcome.computed.len(),
         outcome.skipped.len(),
@@ -590,9 +623,9 @@ fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
             }
         }
     }
-    println!("results: {}", dir.join("results.csv").display());
+    say!("results: {}", dir.join("results.csv").display());
     for file in files {
-        println!("figure: {}", file.display());
+        say!("figure: {}", file.display());
     }
     Ok(())
 }
@@ -617,7 +650,7 @@ fn bench(
             .with_context(|| format!("--particles {n}"))?;
     }
     let exe = std::env::current_exe().context("locating the slosh binary")?;
-    println!(
+    say!(
         "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10} {:>9} {:>10}",
         "fluid",
         "boundary",
@@ -654,7 +687,7 @@ fn bench(
             let line = String::from_utf8_lossy(&output.stdout).trim().to_string();
             let row = slosh::bench::BenchRow::from_csv(&line)
                 .with_context(|| format!("unreadable benchmark row `{line}`"))?;
-            println!(
+            say!(
                 "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10} {:>9} {:>10.1}",
                 row.fluid_particles,
                 row.boundary_particles,
@@ -704,7 +737,7 @@ fn bench_sweep(csv: Option<&Path>) -> Result<()> {
     let outcome = outcome?;
     let steps: u64 = outcome.results.iter().map(|r| r.steps).sum();
     let threads = rayon::current_num_threads();
-    println!(
+    say!(
         "default sweep: {} frequencies, {steps} steps, {simulated:.1} simulated s (settling once), {wall:.1} wall s ({:.1} min) on {threads} threads",
         outcome.results.len(),
         wall / 60.0
@@ -729,7 +762,7 @@ fn validate(only: Option<&str>, list: bool, refine: Real, out: &Path) -> Result<
     let suite = slosh::validate::suite();
     if list {
         for c in &suite {
-            println!("{:<22} {}", c.name, c.title);
+            say!("{:<22} {}", c.name, c.title);
         }
         return Ok(());
     }
@@ -755,13 +788,18 @@ fn validate(only: Option<&str>, list: bool, refine: Real, out: &Path) -> Result<
         let simulated = result.with_context(|| format!("validation case {}", c.name))?;
         let wall = started.elapsed().as_secs_f64();
         for row in report.add(c, &simulated, wall)? {
-            println!(
+            say!(
                 "{:<22} {:<10} RMS error {:.4} ({}) over {} points [{:.1} s]",
-                c.name, row.comparison, row.rms, row.units, row.points, wall
+                c.name,
+                row.comparison,
+                row.rms,
+                row.units,
+                row.points,
+                wall
             );
         }
     }
     let index = report.finish()?;
-    println!("report: {}", index.display());
+    say!("report: {}", index.display());
     Ok(())
 }
