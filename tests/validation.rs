@@ -87,3 +87,36 @@ fn validate_writes_a_report() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn shallow_water_bores_arrive_with_bouscasse() {
+    let case = suite().into_iter().find(|c| c.name == "bouscasse").unwrap();
+    let simulated = run_validation(&case).expect("the sloshing case runs");
+    let data = read_data(case.comparisons[0].data);
+    // Each of the three measured periods (t/T in 8.5-11) holds one bore: its crest (time, height).
+    let crest = |curve: &[(f64, f64)], from: f64| -> (f64, f64) {
+        curve
+            .iter()
+            .filter(|p| p.0 >= from && p.0 < from + 1.0)
+            .cloned()
+            .fold(
+                (0.0, f64::NEG_INFINITY),
+                |a, p| if p.1 > a.1 { p } else { a },
+            )
+    };
+    for from in [8.5, 9.5, 10.5] {
+        let (t_data, eta_data) = crest(&data, from);
+        let (t_sim, eta_sim) = crest(&simulated.curves[0], from);
+        // Phase within 0.05 T (18°), half the 0.1 T over which the measured bore rises.
+        assert!(
+            (t_sim - t_data).abs() < 0.05,
+            "crest at t/T {t_sim:.3}, measured {t_data:.3}"
+        );
+        // Height within 20%, about two particle spacings (dp = 5 mm, six rows across the 3 cm
+        // depth) of the 5-6 cm crest.
+        assert!(
+            (eta_sim / eta_data - 1.0).abs() < 0.2,
+            "crest {eta_sim:.4} m, measured {eta_data:.4} m"
+        );
+    }
+}
