@@ -2,7 +2,7 @@
 
 mod common;
 
-use slosh::validate::{read_data, run_validation, suite};
+use slosh::validate::{read_data, rms_error, run_validation, suite};
 
 /// Linear interpolation of (t, value) samples at `t`.
 fn at(curve: &[(f64, f64)], t: f64) -> f64 {
@@ -119,4 +119,16 @@ fn shallow_water_bores_arrive_with_bouscasse() {
             "crest {eta_sim:.4} m, measured {eta_data:.4} m"
         );
     }
+}
+
+#[test]
+fn sway_sloshing_elevation_follows_faltinsen() {
+    let case = suite().into_iter().find(|c| c.name == "faltinsen").unwrap();
+    let simulated = run_validation(&case).expect("the sloshing case runs");
+    let data = read_data(case.comparisons[0].data);
+    let (rms, points) = rms_error(&data, &simulated.curves[0]);
+    assert!(points > 150, "{points} measured points compared");
+    // The measured crests reach 0.09-0.14 m; an RMS error of 0.03 m is a quarter of them. A
+    // wave out of phase, or 1.5× too high (as with the wall normals shifted by the sway), fails.
+    assert!(rms < 0.03, "RMS error {rms:.4} m");
 }
