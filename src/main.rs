@@ -777,6 +777,14 @@ fn validate(only: Option<&str>, list: bool, refine: Real, out: &Path) -> Result<
         None => suite,
     };
     let cases: Vec<_> = cases.into_iter().map(|c| c.refined(refine)).collect();
+    for c in &cases {
+        c.case.validate().with_context(|| {
+            format!(
+                "--refine {refine} leaves validation case {} invalid",
+                c.name
+            )
+        })?;
+    }
     let mut report = slosh::validate::Report::new(out)?;
     for c in &cases {
         let bar = ProgressBar::new_spinner();

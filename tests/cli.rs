@@ -241,6 +241,10 @@ fn sweep_refuses_bad_frequency_lists() {
         (&["sweep", "--window-scale", "0"][..], "--window-scale"),
         (&["validate", "--refine", "0", "--list"][..], "--refine"),
         (&["validate", "--refine", "NaN", "--list"][..], "got NaN"),
+        (
+            &["validate", "--refine", "0.05", "--case", "faltinsen"][..],
+            "leaves validation case faltinsen invalid",
+        ),
     ] {
         let out = slosh(args);
         assert!(!out.status.success(), "{args:?} was accepted");
