@@ -522,8 +522,14 @@ impl Report {
         wall_seconds: Real,
     ) -> Result<Vec<ErrorRow>, ValidationReportError> {
         self.sections.push_str(&format!(
-            "<h2>{}</h2>\n<p>{}</p>\n<p><em>Assumptions:</em> {}</p>\n",
-            case.name, case.title, case.assumptions
+            "<h2>{}</h2>\n<p>{}</p>\n<p><em>Assumptions:</em> {}</p>\n<p>Particle spacing dp = {:.4e} m, sound speed {:.1} m/s, {:.3} s simulated in {:.1} s.</p>\n",
+            case.name,
+            case.title,
+            case.assumptions,
+            case.case.sph.particle_spacing,
+            case.case.sph.sound_speed,
+            case.duration,
+            wall_seconds
         ));
         let mut rows = Vec::new();
         for (comparison, curve) in case.comparisons.iter().zip(&simulated.curves) {

@@ -72,6 +72,8 @@ fn validate_writes_a_report() {
     assert!(rms.is_finite() && rms >= 0.0);
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("<img src=\"koshizuka_oka_front.png\"") && html.ends_with("</html>\n"));
+    // The report says at which resolution the case ran: L/20 with L = 0.146 m.
+    assert!(html.contains("dp = 7.3000e-3 m"), "{html}");
     // The simulated curve is written next to its figure, one row per output sample.
     let curve = std::fs::read_to_string(out.join("koshizuka_oka_front.csv")).unwrap();
     let samples: Vec<Vec<f64>> = curve
