@@ -71,3 +71,56 @@ fn heave_loads_the_tank_with_the_liquid_inertia() {
         "mean F_y {mean}"
     );
 }
+
+#[test]
+fn a_displaced_tank_at_rest_feels_the_same_loads_about_its_axis() {
+    // Sway x = A cos ωt and heave y = B cos ωt: before the motion starts the tank rests at
+    // (A, B), its axis with it. The still, symmetric liquid then loads it exactly as the
+    // upright tank at the origin: its weight m g pushing straight down, and the same moment
+    // about the axis. (Taken about the earth origin, the moment would differ by m g A.)
+    let mut case = common::coarse_case();
+    case.motion.roll_amplitude_deg = 0.0;
+    case.motion.ramp_periods = 0.0;
+    let (sway, heave) = (0.05, 0.02);
+    case.motion.harmonic = [(Dof::Sway, sway), (Dof::Heave, heave)]
+        .into_iter()
+        .map(|(dof, amplitude)| HarmonicSection {
+            dof,
+            amplitude,
+            omega: 1.0,
+            phase_deg: 90.0,
+        })
+        .collect();
+    case.validate().unwrap();
+    let settled_loads = |case: &slosh::case::Case| {
+        let mut sim = Simulation::new(case);
+        settle(&mut sim, 1.0, &mut Silent).unwrap();
+        let mass: Real = sim.fluid.mass.iter().sum();
+        let (pose, loads) = sim.current_loads();
+        (pose, loads, mass)
+    };
+    let (pose, loads, mass) = settled_loads(&case);
+    assert!(
+        (pose.offset[0] - sway).abs() < 1e-12 && (pose.offset[1] - heave).abs() < 1e-12,
+        "{pose:?}"
+    );
+    let mut upright = case.clone();
+    upright.motion.harmonic.clear();
+    let (_, reference, _) = settled_loads(&upright);
+    let weight = mass * GRAVITY;
+    // 1% of m g: the settled lattice is the same in both tanks up to rounding of the shifted
+    // coordinates; the old earth-origin moment would differ by m g A = 9.4 N·m/m.
+    assert!(
+        (loads.moment - reference.moment).abs() < 0.01 * weight * sway,
+        "moment {:.4} N·m/m displaced vs {:.4} upright (m g A = {:.3})",
+        loads.moment,
+        reference.moment,
+        weight * sway
+    );
+    assert!(
+        (loads.force_y / -weight - 1.0).abs() < 0.01,
+        "F_y {}",
+        loads.force_y
+    );
+    assert!(loads.force_x.abs() < 0.01 * weight, "F_x {}", loads.force_x);
+}
