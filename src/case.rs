@@ -588,6 +588,20 @@ impl Case {
         self.sph.particle_spacing * self.sph.smoothing_ratio
     }
 
+    /// The motion the moment's phase lag is measured against ("against the motion"): the roll
+    /// when it has an amplitude, else the first harmonic component at the case's ω with one
+    /// (a sway or heave case), else the roll.
+    pub fn phase_reference(&self) -> crate::motion::Dof {
+        if self.motion.roll_amplitude_deg != 0.0 {
+            return crate::motion::Dof::Roll;
+        }
+        self.motion
+            .harmonic
+            .iter()
+            .find(|h| h.omega == self.motion.omega && h.amplitude != 0.0)
+            .map_or(crate::motion::Dof::Roll, |h| h.dof)
+    }
+
     /// Roll amplitude θa (rad).
     pub fn roll_amplitude(&self) -> Real {
         self.motion.roll_amplitude_deg.to_radians()

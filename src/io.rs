@@ -317,6 +317,7 @@ pub fn summary_text(result: &RunResult, omega: Real, wall_seconds: Real) -> Stri
          moment_amplitude_per_width_Nm_per_m = {:.6e}\n\
          tank_moment_amplitude_Nm = {:.6e}\n\
          phase_lag_deg = {:.3}\n\
+         phase_reference = \"{}\"\n\
          in_phase_Nm = {:.6e}\n\
          counteracting_Nm = {:.6e}\n\
          analysis_start_s = {:.6}\n\
@@ -334,6 +335,7 @@ pub fn summary_text(result: &RunResult, omega: Real, wall_seconds: Real) -> Stri
         r.moment.amplitude,
         result.tank_moment_amplitude(),
         r.phase_lag.to_degrees(),
+        result.phase_reference.name(),
         r.in_phase() * result.width,
         r.counteracting() * result.width,
         r.window.start,

@@ -104,6 +104,26 @@ pub enum Dof {
     Heave,
 }
 
+impl Dof {
+    /// The case-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dof::Roll => "roll",
+            Dof::Sway => "sway",
+            Dof::Heave => "heave",
+        }
+    }
+
+    /// This degree of freedom's coordinate in `pose`: the angle (rad) or the axis' x or y (m).
+    pub fn of(self, pose: &Pose) -> Real {
+        match self {
+            Dof::Roll => pose.angle,
+            Dof::Sway => pose.offset[0],
+            Dof::Heave => pose.offset[1],
+        }
+    }
+}
+
 /// One harmonic component a·sin(ωt + φ) of the motion along `dof`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HarmonicComponent {

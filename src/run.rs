@@ -56,8 +56,10 @@ pub enum RunError {
 /// Outcome of a run: the first-harmonic response and how the run went.
 #[derive(Debug, Clone)]
 pub struct RunResult {
-    /// First harmonics of the moment per unit width and of the angle, and the lag.
+    /// First harmonics of the moment per unit width and of the phase reference, and the lag.
     pub response: Response,
+    /// What the phase lag is measured against.
+    pub phase_reference: crate::motion::Dof,
     /// Out-of-plane width (m): tank moment = moment per unit width × width.
     pub width: Real,
     /// Steps taken during settling.
@@ -76,8 +78,8 @@ pub struct RunResult {
     pub boundary_particles: usize,
     /// The moment samples (time s, angle rad, moment N·m/m), every step.
     pub times: Vec<Real>,
-    /// Roll angle at each sample (rad).
-    pub angles: Vec<Real>,
+    /// The phase reference's coordinate at each sample (rad for roll, m for sway or heave).
+    pub references: Vec<Real>,
     /// Moment per unit width at each sample (N·m/m).
     pub moments: Vec<Real>,
 }
@@ -126,8 +128,9 @@ pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, R
 pub struct Motion {
     /// Sample times (s), every step and the closing state.
     pub times: Vec<Real>,
-    /// Roll angles (rad).
-    pub angles: Vec<Real>,
+    /// The phase reference's coordinate (`Case::phase_reference`: rad for roll, m for sway or
+    /// heave).
+    pub references: Vec<Real>,
     /// Moments per unit width (N·m/m).
     pub moments: Vec<Real>,
     /// Steps taken.
@@ -158,7 +161,8 @@ pub fn run_motion(
     let settling_steps = simulation.steps();
     let (settling_rebuilds, _) = simulation.neighbor_statistics();
     let settling_residual_speed = max_speed(&simulation);
-    let (mut times, mut angles, mut moments) = (Vec::new(), Vec::new(), Vec::new());
+    let reference = case.phase_reference();
+    let (mut times, mut references, mut moments) = (Vec::new(), Vec::new(), Vec::new());
     let start = simulation.settling_start();
     loop {
         let remaining = end - simulation.time();
@@ -173,7 +177,7 @@ pub fn run_motion(
             dt: report.dt,
         };
         times.push(sample.time);
-        angles.push(sample.pose.angle);
+        references.push(reference.of(&sample.pose));
         moments.push(sample.loads.moment);
         observer.step(&sample, &simulation)?;
         observer.progress(simulation.time(), start, end);
@@ -187,7 +191,7 @@ pub fn run_motion(
         dt: 0.0,
     };
     times.push(last.time);
-    angles.push(pose.angle);
+    references.push(reference.of(&pose));
     moments.push(loads.moment);
     observer.step(&last, &simulation)?;
     let (rebuilds, neighbor_pairs) = simulation.neighbor_statistics();
@@ -195,7 +199,7 @@ pub fn run_motion(
         list_rebuilds: rebuilds - settling_rebuilds,
         neighbor_pairs,
         times,
-        angles,
+        references,
         moments,
         steps: simulation.steps() - settling_steps,
         settling_steps,
@@ -215,7 +219,7 @@ pub fn run_settled(
     let end = case.motion.periods * case.period();
     let Motion {
         times,
-        angles,
+        references,
         moments,
         steps,
         settling_steps,
@@ -230,9 +234,14 @@ pub fn run_settled(
         case.motion.omega,
         case.motion.transient_periods,
     )?;
-    let response = response(&times, &angles, &moments, case.motion.omega, window)?;
+    let mut response = response(&times, &references, &moments, case.motion.omega, window)?;
+    if response.angle.amplitude == 0.0 {
+        // No motion to lag behind (e.g. a tabulated motion only): no phase either.
+        response.phase_lag = Real::NAN;
+    }
     Ok(RunResult {
         response,
+        phase_reference: case.phase_reference(),
         width: case.tank.width,
         settling_steps,
         settling_time: case.run.settling_time,
@@ -242,7 +251,7 @@ pub fn run_settled(
         fluid_particles,
         boundary_particles,
         times,
-        angles,
+        references,
         moments,
     })
 }

@@ -6,7 +6,7 @@ mod common;
 use slosh::analysis::{first_harmonic, whole_period_window};
 use slosh::case::HarmonicSection;
 use slosh::motion::Dof;
-use slosh::run::{run_motion, settle, Observer, Sample, Silent};
+use slosh::run::{run_case, run_motion, settle, Observer, Sample, Silent};
 use slosh::solver::Simulation;
 use slosh::{Real, GRAVITY};
 
@@ -123,4 +123,50 @@ fn a_displaced_tank_at_rest_feels_the_same_loads_about_its_axis() {
         loads.force_y
     );
     assert!(loads.force_x.abs() < 0.01 * weight, "F_x {}", loads.force_x);
+}
+
+#[test]
+fn sway_below_resonance_lags_the_displacement_by_half_a_period() {
+    // Sway x = A sin ωt well below the first mode: the liquid follows the apparent gravity
+    // (−ẍ, −g) as if the tank were heeled by ẍ/g = −(A ω²/g) sin ωt, so the moment about the
+    // axis is that heel's quasi-static moment: opposite to the displacement (180° lag), of
+    // amplitude K A ω²/g with K the static moment per radian of heel.
+    let mut case = common::coarse_case();
+    case.motion.roll_amplitude_deg = 0.0;
+    let omega = 0.3 * case.first_sloshing_frequency();
+    // An apparent heel of 1°: smaller ones move the surface by a fraction of a particle
+    // spacing, where the model's moment falls short of the quasi-static one (also in roll).
+    let heel = 1f64.to_radians();
+    let amplitude = GRAVITY * heel / (omega * omega);
+    case.motion.omega = omega;
+    case.motion.harmonic = vec![HarmonicSection {
+        dof: Dof::Sway,
+        amplitude,
+        omega,
+        phase_deg: 0.0,
+    }];
+    case.motion.periods = 3.0;
+    case.motion.transient_periods = 1.0;
+    case.validate().unwrap();
+    assert_eq!(case.phase_reference(), Dof::Sway);
+    let result = run_case(&case, &mut Silent).expect("the swaying tank stays valid");
+    let lag = result.response.phase_lag.to_degrees();
+    let area = case.liquid.depth * case.tank.breadth;
+    let expected = case
+        .tank_shape()
+        .quasi_static_amplitude(heel, area, case.liquid.density);
+    let ratio = result.response.moment.amplitude / expected;
+    // 20°: a roll of 1° at this frequency lags its quasi-static moment by 13° in this model
+    // (the first mode's response with its damping); the sway should lag 180° more.
+    assert!(
+        (lag - 180.0).abs() < 20.0,
+        "phase lag {lag:.1}° against the sway"
+    );
+    // The first mode amplifies the quasi-static moment by up to 1/(1 − 0.3²) = 1.10; 5% below
+    // it for the discretisation, as in the quasi-static roll test of the sweep.
+    assert!(
+        (0.95..1.2).contains(&ratio),
+        "moment {:.4} N·m/m against quasi-static {expected:.4}",
+        result.response.moment.amplitude
+    );
 }
