@@ -4,6 +4,7 @@
 use crate::geometry::TankShape;
 use crate::Real;
 use serde::{Deserialize, Serialize};
+use Dof;
 
 /// The paper's case (Delorme et al., section 2), embedded as the default.
 pub const DEFAULT_CASE_TOML: &str = include_str!("../cases/paper.toml");
@@ -61,7 +62,7 @@ pub struct ProbeSection {
 #[serde(deny_unknown_fields)]
 pub struct HarmonicSection {
     /// `roll` (amplitude in degrees), `sway` or `heave` (amplitude in m).
-    pub dof: crate::motion::Dof,
+    pub dof: Dof,
     /// Amplitude a (degrees for roll, m for sway and heave).
     pub amplitude: Real,
     /// ω (rad/s).
@@ -485,7 +486,7 @@ impl Case {
                     "amplitude and phase_deg must be finite",
                 ));
             }
-            if h.dof == crate::motion::Dof::Roll && h.amplitude.abs() >= 45.0 {
+            if h.dof == Dof::Roll && h.amplitude.abs() >= 45.0 {
                 return Err(invalid(
                     "motion.harmonic.amplitude",
                     h.amplitude,
@@ -591,15 +592,15 @@ impl Case {
     /// The motion the moment's phase lag is measured against ("against the motion"): the roll
     /// when it has an amplitude, else the first harmonic component at the case's ω with one
     /// (a sway or heave case), else the roll.
-    pub fn phase_reference(&self) -> crate::motion::Dof {
+    pub fn phase_reference(&self) -> Dof {
         if self.motion.roll_amplitude_deg != 0.0 {
-            return crate::motion::Dof::Roll;
+            return Dof::Roll;
         }
         self.motion
             .harmonic
             .iter()
             .find(|h| h.omega == self.motion.omega && h.amplitude != 0.0)
-            .map_or(crate::motion::Dof::Roll, |h| h.dof)
+            .map_or(Dof::Roll, |h| h.dof)
     }
 
     /// Roll amplitude θa (rad).
@@ -617,9 +618,15 @@ impl Case {
         crate::geometry::sloshing_frequency(1, self.tank.breadth, self.liquid.depth)
     }
 
-    /// A copy with another roll frequency, keeping every other field.
+    /// A copy with another motion frequency: the roll's, and that of every harmonic component
+    /// that ran at the case's ω (a sway case sweeps its sway); other fields are kept.
     pub fn with_omega(&self, omega: Real) -> Case {
         let mut case = self.clone();
+        for h in &mut case.motion.harmonic {
+            if h.omega == self.motion.omega {
+                h.omega = omega;
+            }
+        }
         case.motion.omega = omega;
         case
     }
@@ -647,6 +654,27 @@ mod tests {
         assert_eq!(case.liquid.depth, 0.03);
         assert_eq!(case.motion.roll_amplitude_deg, 6.0);
         assert_eq!(case.sph.sound_speed, 25.0);
+    }
+
+    #[test]
+    fn a_new_frequency_moves_the_components_that_ran_at_the_old_one() {
+        let mut case = Case::paper();
+        case.motion.roll_amplitude_deg = 0.0;
+        let omega = case.motion.omega;
+        case.motion.harmonic = [(Dof::Sway, omega), (Dof::Heave, 2.0 * omega)]
+            .into_iter()
+            .map(|(dof, omega)| HarmonicSection {
+                dof,
+                amplitude: 0.01,
+                omega,
+                phase_deg: 0.0,
+            })
+            .collect();
+        let swept = case.with_omega(1.5);
+        assert_eq!(swept.motion.omega, 1.5);
+        assert_eq!(swept.motion.harmonic[0].omega, 1.5);
+        assert_eq!(swept.motion.harmonic[1].omega, 2.0 * omega);
+        assert_eq!(swept.phase_reference(), Dof::Sway);
     }
 
     #[test]
