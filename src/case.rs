@@ -2,9 +2,9 @@
 //! validation that names the field, the value and what is allowed.
 
 use crate::geometry::TankShape;
+use crate::motion::Dof;
 use crate::Real;
 use serde::{Deserialize, Serialize};
-use Dof;
 
 /// The paper's case (Delorme et al., section 2), embedded as the default.
 pub const DEFAULT_CASE_TOML: &str = include_str!("../cases/paper.toml");
