@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 /// Header of `timeseries.csv`; units in the names.
 pub const TIMESERIES_HEADER: &str =
-    "t_s,theta_rad,theta_rate_rad_per_s,moment_per_width_Nm_per_m,tank_moment_Nm,force_x_N_per_m,force_y_N_per_m";
+    "t_s,theta_rad,theta_rate_rad_per_s,moment_per_width_Nm_per_m,tank_moment_Nm,force_x_N_per_m,force_y_N_per_m,axis_x_m,axis_y_m";
 
 /// Writes `bytes` to `path` through a temporary file and a rename, so that readers (and a
 /// resumed sweep) see either the old file or the whole new one, never a part.
@@ -104,14 +104,16 @@ impl RunWriter {
     pub fn write_row(&mut self, s: &Sample) -> std::io::Result<()> {
         writeln!(
             self.series,
-            "{:.9},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+            "{:.9},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
             s.time,
             s.pose.angle,
             s.pose.angular_velocity,
             s.loads.moment,
             s.loads.moment * self.width,
             s.loads.force_x,
-            s.loads.force_y
+            s.loads.force_y,
+            s.pose.offset[0],
+            s.pose.offset[1]
         )
     }
 
