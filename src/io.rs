@@ -369,12 +369,35 @@ pub struct Signal {
 /// Column indices (from 0) of time, angle and moment in a signal CSV.
 pub type SignalColumns = [usize; 3];
 
-/// The columns to read: those of `timeseries.csv` if the header is slosh's own, else the first three.
-pub fn signal_columns(text: &str) -> SignalColumns {
-    match text.lines().next() {
-        Some(header) if header.trim() == TIMESERIES_HEADER => [0, 1, 3],
-        _ => [0, 1, 2],
+/// The columns of `timeseries.csv` up to the moment, as every slosh version writes them.
+const TIMESERIES_PREFIX: &str = "t_s,theta_rad,theta_rate_rad_per_s,moment_per_width_Nm_per_m";
+
+/// The columns to read (time, reference, moment): in slosh's own `timeseries.csv`, recognised
+/// by its header, the roll angle or, for `reference` sway or heave, the axis' x or y; in any
+/// other CSV the first three columns, the reference second (only a roll reference is accepted
+/// there, as the file does not say what its second column is).
+pub fn signal_columns(text: &str, reference: crate::motion::Dof) -> Result<SignalColumns, String> {
+    use crate::motion::Dof;
+    let header = text.lines().next().unwrap_or("").trim();
+    if !header.starts_with(TIMESERIES_PREFIX) {
+        return match reference {
+            Dof::Roll => Ok([0, 1, 2]),
+            other => Err(format!(
+                "--reference {} reads slosh's own timeseries.csv; in another CSV the reference is the second column (use --reference roll)",
+                other.name()
+            )),
+        };
     }
+    let column = |name: &str| {
+        header.split(',').position(|c| c == name).ok_or_else(|| {
+            format!("this timeseries.csv has no `{name}` column (written by an older slosh): --reference {} needs it", reference.name())
+        })
+    };
+    Ok(match reference {
+        Dof::Roll => [0, 1, 3],
+        Dof::Sway => [0, column("axis_x_m")?, 3],
+        Dof::Heave => [0, column("axis_y_m")?, 3],
+    })
 }
 
 /// Reads the numbers in `columns` (from 0) of every row of a CSV: blank lines and `#` comments

@@ -174,6 +174,10 @@ enum Command {
         /// Leading periods to leave out as transient.
         #[arg(long, default_value_t = 0.0)]
         transient_periods: Real,
+        /// What the phase lag is measured against: roll (the angle column), or, in slosh's own
+        /// timeseries.csv, sway or heave (the axis' x or y).
+        #[arg(long, default_value = "roll", value_parser = ["roll", "sway", "heave"])]
+        reference: String,
     },
 }
 
@@ -289,7 +293,15 @@ fn dispatch(cli: Cli) -> Result<()> {
             signal,
             omega,
             transient_periods,
-        } => analyze(&signal, omega, transient_periods),
+            reference,
+        } => {
+            let reference = match reference.as_str() {
+                "sway" => slosh::motion::Dof::Sway,
+                "heave" => slosh::motion::Dof::Heave,
+                _ => slosh::motion::Dof::Roll,
+            };
+            analyze(&signal, omega, transient_periods, reference)
+        }
     }
 }
 
@@ -390,10 +402,18 @@ fn run(
     Ok(())
 }
 
-fn analyze(path: &Path, omega: Real, transient_periods: Real) -> Result<()> {
+fn analyze(
+    path: &Path,
+    omega: Real,
+    transient_periods: Real,
+    reference: slosh::motion::Dof,
+) -> Result<()> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let signal = read_signal(&text, signal_columns(&text))
+    let columns = signal_columns(&text, reference)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| format!("in {}", path.display()))?;
+    let signal = read_signal(&text, columns)
         .map_err(anyhow::Error::msg)
         .with_context(|| format!("in {}", path.display()))?;
     let first = signal.times[0];
@@ -411,8 +431,9 @@ fn analyze(path: &Path, omega: Real, transient_periods: Real) -> Result<()> {
     say!("analysis_end_s = {:.6}", window.end);
     say!("analysis_periods = {}", window.periods);
     say!("moment_amplitude = {:.6e}", r.moment.amplitude);
-    say!("angle_amplitude = {:.6e}", r.angle.amplitude);
+    say!("reference_amplitude = {:.6e}", r.angle.amplitude);
     say!("phase_lag_deg = {:.3}", r.phase_lag.to_degrees());
+    say!("phase_reference = \"{}\"", reference.name());
     say!("in_phase = {:.6e}", r.in_phase());
     say!("counteracting = {:.6e}", r.counteracting());
     Ok(())

@@ -252,3 +252,67 @@ fn sweep_refuses_bad_frequency_lists() {
         assert!(message.contains(expected), "{args:?}: {message}");
     }
 }
+
+#[test]
+fn a_sway_run_is_analysed_against_its_sway() {
+    let dir = scratch("sway");
+    let case = case_file(
+        &dir,
+        &[
+            ("particle_spacing", "0.005"),
+            ("boundary_spacing", "0.005"),
+            ("settling_time", "0.1"),
+            ("roll_amplitude_deg", "0.0"),
+            ("omega", "8.0"),
+            ("ramp_periods", "0.5"),
+            ("periods", "2.0"),
+            ("transient_periods", "1.0"),
+        ],
+    );
+    let mut text = std::fs::read_to_string(&case).unwrap();
+    text.push_str("\n[[motion.harmonic]]\ndof = \"sway\"\namplitude = 0.005\nomega = 8.0\n");
+    std::fs::write(&case, text).unwrap();
+    let out_dir = dir.join("out");
+    let printed = slosh_ok(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(printed.contains("phase_reference = \"sway\""), "{printed}");
+    let series = out_dir.join("timeseries.csv");
+    let analyze = |reference: &str| {
+        slosh(&[
+            "analyze",
+            series.to_str().unwrap(),
+            "--omega",
+            "8.0",
+            "--transient-periods",
+            "1",
+            "--reference",
+            reference,
+        ])
+    };
+    let analyzed = analyze("sway");
+    assert!(analyzed.status.success());
+    let analyzed = String::from_utf8(analyzed.stdout).unwrap();
+    // The same function on the same samples (10 digits in the CSV): the run's own lag, and the
+    // sway's amplitude as the reference's.
+    let lag = summary_value(&printed, "phase_lag_deg");
+    assert!((summary_value(&analyzed, "phase_lag_deg") - lag).abs() < 1e-2);
+    assert!((summary_value(&analyzed, "reference_amplitude") / 0.005 - 1.0).abs() < 1e-3);
+    // A file of another kind cannot say which column is the sway.
+    let other = dir.join("signal.csv");
+    std::fs::write(&other, "t,a,m\n0,0,0\n1,1,1\n").unwrap();
+    let refused = slosh(&[
+        "analyze",
+        other.to_str().unwrap(),
+        "--omega",
+        "8.0",
+        "--reference",
+        "sway",
+    ]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--reference sway"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
