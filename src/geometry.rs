@@ -116,6 +116,32 @@ impl TankShape {
             * ds
             / std::f64::consts::PI
     }
+
+    /// Quasi-static first-harmonic amplitude (N·m/m) under a sway x = A sin(s) of acceleration
+    /// amplitude `acceleration` = A ω²: the liquid at rest under the apparent gravity (−ẍ, −g)
+    /// of the translating tank, i.e. the static moment of the tank heeled by atan(ẍ/g) under
+    /// gravity g√(1 + (ẍ/g)²) (equivalence of the two frames). The moment is in antiphase with
+    /// the displacement; the amplitude returned is positive.
+    pub fn quasi_static_sway_amplitude(
+        &self,
+        acceleration: Real,
+        liquid_area: Real,
+        density: Real,
+    ) -> Real {
+        let n = 2048;
+        let ds = 2.0 * std::f64::consts::PI / n as Real;
+        -(0..n)
+            .map(|k| {
+                let s = (k as Real + 0.5) * ds;
+                let ratio = -acceleration * s.sin() / crate::GRAVITY;
+                (1.0 + ratio * ratio).sqrt()
+                    * self.static_moment(ratio.atan(), liquid_area, density)
+                    * s.sin()
+            })
+            .sum::<Real>()
+            * ds
+            / std::f64::consts::PI
+    }
 }
 
 /// Linear sloshing frequency ω_n = √(g k_n tanh(k_n h)), k_n = nπ/B (conventions).
@@ -127,6 +153,15 @@ pub fn sloshing_frequency(mode: u32, breadth: Real, depth: Real) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_gentle_sway_tilts_the_liquid_like_the_same_small_heel() {
+        let area = 0.64 * 0.03;
+        // A ω²/g = 10⁻³: the apparent heel is 10⁻³ rad and its gravity g to 10⁻⁶.
+        let sway = PAPER_TANK.quasi_static_sway_amplitude(1e-3 * crate::GRAVITY, area, 1000.0);
+        let heel = PAPER_TANK.quasi_static_amplitude(1e-3, area, 1000.0);
+        assert!((sway / heel - 1.0).abs() < 1e-5, "{sway} vs {heel}");
+    }
 
     const PAPER_TANK: TankShape = TankShape {
         breadth: 0.64,

@@ -3,6 +3,7 @@
 
 use crate::case::Case;
 use crate::io::{write_atomically, RunWriter};
+use crate::motion::Dof;
 use crate::run::{run_settled, settle, Observer, RunError, Sample, Silent};
 use crate::solver::Simulation;
 use crate::Real;
@@ -332,6 +333,31 @@ pub fn frequency_case(case: &Case, omega: Real, window_scale: Real) -> (Case, Mo
     (c, window)
 }
 
+/// First-harmonic amplitude (N·m) of the tank moment if the liquid stayed at rest relative to
+/// the tank, against the case's phase reference: the static moment of the tilted tank under a
+/// roll θa sin ωt; that of the apparent heel under a sway of amplitude A (acceleration A ω²);
+/// zero under heave, which leaves a level liquid level. Exact from the geometry.
+pub fn quasi_static_amplitude(case: &Case) -> Real {
+    let shape = case.tank_shape();
+    let area = case.tank.breadth * case.liquid.depth;
+    let density = case.liquid.density;
+    let omega = case.motion.omega;
+    let per_width = match case.phase_reference() {
+        Dof::Roll => shape.quasi_static_amplitude(case.roll_amplitude(), area, density),
+        Dof::Sway => {
+            let sway = case
+                .motion
+                .harmonic
+                .iter()
+                .find(|h| h.dof == Dof::Sway && h.omega == omega)
+                .map_or(0.0, |h| h.amplitude);
+            shape.quasi_static_sway_amplitude(sway * omega * omega, area, density)
+        }
+        Dof::Heave => 0.0,
+    };
+    per_width * case.tank.width
+}
+
 /// Keeps the particle state at the last θ = 0 up-crossing and the last θ maximum.
 #[derive(Default)]
 struct SurfaceCapture {
@@ -468,11 +494,6 @@ pub fn run_sweep(
             omega: pending[0],
             error: e.into(),
         })?;
-        let quasi_static = case.tank_shape().quasi_static_amplitude(
-            case.roll_amplitude(),
-            case.tank.breadth * case.liquid.depth,
-            case.liquid.density,
-        ) * case.tank.width;
         let failures = Mutex::new(Vec::new());
         let computed = Mutex::new(Vec::new());
         pending.par_iter().with_max_len(1).for_each(|&omega| {
@@ -482,7 +503,6 @@ pub fn run_sweep(
                 window_scale,
                 folder,
                 &settled,
-                quasi_static,
                 surface_omegas.iter().any(|s| (s - omega).abs() < 1e-9),
                 observer,
             );
@@ -517,11 +537,11 @@ fn run_one(
     window_scale: Real,
     folder: &SweepFolder,
     settled: &Simulation,
-    quasi_static: Real,
     capture_surface: bool,
     observer: &dyn SweepObserver,
 ) -> Result<FrequencyResult, SweepError> {
     let (run_case, window) = frequency_case(case, omega, window_scale);
+    let quasi_static = quasi_static_amplitude(&run_case);
     let end = run_case.motion.periods * run_case.period();
     observer.started(omega, end);
     let series_path = folder.series_path(omega);
