@@ -122,6 +122,15 @@ impl Dof {
             Dof::Heave => pose.offset[1],
         }
     }
+
+    /// The rate of that coordinate in `pose` (rad/s or m/s).
+    pub fn rate_of(self, pose: &Pose) -> Real {
+        match self {
+            Dof::Roll => pose.angular_velocity,
+            Dof::Sway => pose.velocity[0],
+            Dof::Heave => pose.velocity[1],
+        }
+    }
 }
 
 /// One harmonic component a·sin(ωt + φ) of the motion along `dof`.

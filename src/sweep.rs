@@ -358,9 +358,10 @@ pub fn quasi_static_amplitude(case: &Case) -> Real {
     per_width * case.tank.width
 }
 
-/// Keeps the particle state at the last θ = 0 up-crossing and the last θ maximum.
-#[derive(Default)]
+/// Keeps the particle state at the last up-crossing through zero and the last maximum of the
+/// phase reference (the roll angle θ, or a sway or heave case's displacement).
 struct SurfaceCapture {
+    reference: Dof,
     previous: Option<(Real, Real)>,
     at_zero: Option<Snapshot>,
     at_max: Option<Snapshot>,
@@ -430,17 +431,27 @@ impl Snapshot {
 }
 
 impl SurfaceCapture {
+    fn new(reference: Dof) -> Self {
+        Self {
+            reference,
+            previous: None,
+            at_zero: None,
+            at_max: None,
+        }
+    }
+
     fn observe(&mut self, simulation: &Simulation) {
         let pose = simulation.pose_at(simulation.time());
-        if let Some((angle, rate)) = self.previous {
-            if angle < 0.0 && pose.angle >= 0.0 {
+        let (value, rate) = (self.reference.of(&pose), self.reference.rate_of(&pose));
+        if let Some((previous_value, previous_rate)) = self.previous {
+            if previous_value < 0.0 && value >= 0.0 {
                 self.at_zero = Some(Snapshot::of(simulation));
             }
-            if rate > 0.0 && pose.angular_velocity <= 0.0 {
+            if previous_rate > 0.0 && rate <= 0.0 {
                 self.at_max = Some(Snapshot::of(simulation));
             }
         }
-        self.previous = Some((pose.angle, pose.angular_velocity));
+        self.previous = Some((value, rate));
     }
 }
 
@@ -551,7 +562,7 @@ fn run_one(
         .map_err(io_error(format!("writing {}", partial.display())))?;
     let mut frequency_observer = FrequencyObserver {
         writer,
-        capture: capture_surface.then(SurfaceCapture::default),
+        capture: capture_surface.then(|| SurfaceCapture::new(run_case.phase_reference())),
         omega,
         sweep: observer,
     };
