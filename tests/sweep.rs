@@ -171,3 +171,54 @@ fn report_rebuilds_every_figure() {
     assert_eq!(results.lines().count(), 1 + 3);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_sway_case_sweeps_its_sway() {
+    // The small tank swayed instead of rolled: the sweep moves the sway's frequency, measures
+    // the lag against the sway and takes its quasi-static moment from the apparent heel.
+    let mut case = small_case();
+    case.motion.roll_amplitude_deg = 0.0;
+    case.motion.harmonic = vec![slosh::case::HarmonicSection {
+        dof: slosh::motion::Dof::Sway,
+        amplitude: 0.002,
+        omega: case.motion.omega,
+        phase_deg: 0.0,
+    }];
+    case.validate().unwrap();
+    let omega_1 = case.first_sloshing_frequency();
+    let omegas = [0.5 * omega_1, 2.0 * omega_1];
+    let dir = scratch("sway");
+    let folder = SweepFolder::open(&dir, &case).unwrap();
+    let outcome = run_sweep(&case, &omegas, 1.0, &folder, false, &omegas, &QuietSweep).unwrap();
+    let r = &outcome.results;
+    // The sway's lag less 180° (the apparent gravity tilts the liquid away from the
+    // displacement) behaves as the roll's lag in `response_peaks_at_resonance_...`.
+    let roll_like = |lag: Real| lag.rem_euclid(360.0) - 180.0;
+    assert!(
+        roll_like(r[0].phase_lag_deg).abs() < 45.0,
+        "lag {}",
+        r[0].phase_lag_deg
+    );
+    assert!(
+        roll_like(r[1].phase_lag_deg) > 90.0,
+        "lag {}",
+        r[1].phase_lag_deg
+    );
+    for (result, omega) in r.iter().zip(omegas) {
+        let expected = case.tank_shape().quasi_static_sway_amplitude(
+            0.002 * omega * omega,
+            case.tank.breadth * case.liquid.depth,
+            case.liquid.density,
+        ) * case.tank.width;
+        assert!(expected > 0.0);
+        assert!((result.quasi_static_amplitude_nm / expected - 1.0).abs() < 1e-12);
+        // Free-surface pictures at the sway's zero up-crossing and maximum.
+        for which in ["theta0", "thetamax"] {
+            assert!(
+                folder.surface_path(omega, which).exists(),
+                "{which} at {omega}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
