@@ -105,16 +105,7 @@ impl TankShape {
         liquid_area: Real,
         density: Real,
     ) -> Real {
-        let n = 2048;
-        let ds = 2.0 * std::f64::consts::PI / n as Real;
-        (0..n)
-            .map(|k| {
-                let s = (k as Real + 0.5) * ds;
-                self.static_moment(roll_amplitude * s.sin(), liquid_area, density) * s.sin()
-            })
-            .sum::<Real>()
-            * ds
-            / std::f64::consts::PI
+        sine_harmonic(|s| self.static_moment(roll_amplitude * s.sin(), liquid_area, density))
     }
 
     /// Quasi-static first-harmonic amplitude (N·m/m) under a sway x = A sin(s) of acceleration
@@ -128,20 +119,26 @@ impl TankShape {
         liquid_area: Real,
         density: Real,
     ) -> Real {
-        let n = 2048;
-        let ds = 2.0 * std::f64::consts::PI / n as Real;
-        -(0..n)
-            .map(|k| {
-                let s = (k as Real + 0.5) * ds;
-                let ratio = -acceleration * s.sin() / crate::GRAVITY;
-                (1.0 + ratio * ratio).sqrt()
-                    * self.static_moment(ratio.atan(), liquid_area, density)
-                    * s.sin()
-            })
-            .sum::<Real>()
-            * ds
-            / std::f64::consts::PI
+        -sine_harmonic(|s| {
+            let ratio = -acceleration * s.sin() / crate::GRAVITY;
+            (1.0 + ratio * ratio).sqrt() * self.static_moment(ratio.atan(), liquid_area, density)
+        })
     }
+}
+
+/// (1/π) ∫₀^2π f(s) sin s ds, the sine part of f's first harmonic, by the midpoint rule on 2048
+/// points (exact for trigonometric polynomials of lower degree).
+fn sine_harmonic(f: impl Fn(Real) -> Real) -> Real {
+    let n = 2048;
+    let ds = 2.0 * std::f64::consts::PI / n as Real;
+    (0..n)
+        .map(|k| {
+            let s = (k as Real + 0.5) * ds;
+            f(s) * s.sin()
+        })
+        .sum::<Real>()
+        * ds
+        / std::f64::consts::PI
 }
 
 /// Linear sloshing frequency ω_n = √(g k_n tanh(k_n h)), k_n = nπ/B (conventions).
