@@ -631,9 +631,7 @@ impl Simulation {
         let t = self.time;
         let pose = self.motion.pose(t);
         if !self.rates_current {
-            let (loads, nearest) = self.evaluate(&pose, true);
-            self.last_loads = loads;
-            self.last_nearest_wall = nearest;
+            self.evaluate(&pose, true);
             self.rates_current = true;
         }
         let (loads, limits) = (self.last_loads, self.time_step(self.last_nearest_wall)?);
@@ -659,10 +657,7 @@ impl Simulation {
                 });
         }
         self.gradients_current = false;
-        self.time = t + dt;
-        self.steps += 1;
-        let end_pose = self.motion.pose(self.time);
-        self.boundary.place(&end_pose);
+        let end_pose = self.advance_clock(t, dt);
         self.update_lists(true);
         // Second half of the density drift at x^{n+1}, then the forces there; the viscosity
         // sees v^{n+1} predicted with a^n.
@@ -684,9 +679,7 @@ impl Simulation {
                     *py = vy + half * r.ay;
                 });
         }
-        let (end_loads, nearest) = self.force_pass(&end_pose, true);
-        self.last_loads = end_loads;
-        self.last_nearest_wall = nearest;
+        self.force_pass(&end_pose, true);
         // Kick with a^{n+1}, and the settling's velocity relaxation.
         let factor = self.settling_factor(t, dt);
         kick(&mut self.fluid, &self.rates, half, factor);
@@ -705,8 +698,8 @@ impl Simulation {
     fn step_predictor_corrector(&mut self, max_dt: Real) -> Result<StepReport, SimulationError> {
         let t = self.time;
         let pose = self.motion.pose(t);
-        let (loads, nearest_wall) = self.evaluate(&pose, true);
-        let limits = self.time_step(nearest_wall)?;
+        self.evaluate(&pose, true);
+        let (loads, limits) = (self.last_loads, self.time_step(self.last_nearest_wall)?);
         let dt = limits.step().min(max_dt);
         let half = 0.5 * dt;
         let n = self.fluid.len();
@@ -740,12 +733,9 @@ impl Simulation {
         }
         self.gradients_current = false;
         self.rates_current = false;
-        self.time = t + dt;
-        self.steps += 1;
         self.relax_if_settling(t, dt);
-        let end_pose = self.motion.pose(self.time);
         // The walls where the state is (for wall pressures read between steps).
-        self.boundary.place(&end_pose);
+        let end_pose = self.advance_clock(t, dt);
         self.check(&end_pose)?;
         Ok(StepReport {
             time: t,
@@ -754,6 +744,16 @@ impl Simulation {
             dt,
             limits,
         })
+    }
+
+    /// Moves the clock from `t` to `t + dt` (one step more) and the walls to the pose there,
+    /// which it returns.
+    fn advance_clock(&mut self, t: Real, dt: Real) -> Pose {
+        self.time = t + dt;
+        self.steps += 1;
+        let pose = self.motion.pose(self.time);
+        self.boundary.place(&pose);
+        pose
     }
 
     /// The factor on the velocities after a step from `t` of `dt`: during settling (t < 0) they
@@ -783,9 +783,7 @@ impl Simulation {
     pub fn current_loads(&mut self) -> (Pose, Loads) {
         let pose = self.motion.pose(self.time);
         if !self.rates_current {
-            let (loads, nearest) = self.evaluate(&pose, false);
-            self.last_loads = loads;
-            self.last_nearest_wall = nearest;
+            self.evaluate(&pose, false);
             // The predictor-corrector recomputes its rates at every step start anyway.
             self.rates_current = self.integrator == Integrator::Leapfrog;
         }
@@ -991,8 +989,8 @@ impl Simulation {
     }
 
     /// Places the walls for `pose`, updates the neighbour lists, and computes every particle's
-    /// rates at the current state. Returns the loads and the smallest wall distance.
-    fn evaluate(&mut self, pose: &Pose, allow_permute: bool) -> (Loads, Real) {
+    /// rates at the current state, with `last_loads` and `last_nearest_wall`.
+    fn evaluate(&mut self, pose: &Pose, allow_permute: bool) {
         self.boundary.place(pose);
         self.update_lists(allow_permute);
         self.geometry_pass();
@@ -1040,11 +1038,11 @@ impl Simulation {
     }
 
     /// Pressures from the densities (eq. 8), then the accelerations (eqs. 5-7, 9-11) and wall
-    /// reactions with the stored kernel gradients. Returns the loads and the smallest wall
-    /// distance.
+    /// reactions with the stored kernel gradients, into `rates`, `last_loads` (moment about the
+    /// axis of `pose`) and `last_nearest_wall`.
     /// With `predicted_velocities`, the viscosity uses `start_vx`, `start_vy` instead of the
     /// particles' velocities.
-    fn force_pass(&mut self, pose: &Pose, predicted_velocities: bool) -> (Loads, Real) {
+    fn force_pass(&mut self, pose: &Pose, predicted_velocities: bool) {
         debug_assert!(self.gradients_current);
         let eos = self.physics.eos;
         (
@@ -1091,13 +1089,12 @@ impl Simulation {
                     out,
                 )
             });
-        let loads = Loads::total(self.rates.iter().map(|r| r.reaction), pose.offset);
-        let nearest = self
+        self.last_loads = Loads::total(self.rates.iter().map(|r| r.reaction), pose.offset);
+        self.last_nearest_wall = self
             .rates
             .iter()
             .map(|r| r.nearest_wall)
             .fold(Real::INFINITY, Real::min);
-        (loads, nearest)
     }
 
     fn check(&self, pose: &Pose) -> Result<(), SimulationError> {
