@@ -358,18 +358,6 @@ impl Simulation {
         }
     }
 
-    /// The tank the model effectively solves, the reference for its exact hydrostatics and
-    /// linear sloshing frequencies: the case's tank with the offset placement, the tank shrunk by
-    /// the wall gap δ on every side with the boundary particles on the walls.
-    pub fn effective_tank(case: &Case) -> TankShape {
-        let shrink = Self::wall_gap(case) - Self::boundary_offset(case);
-        TankShape {
-            breadth: case.tank.breadth - 2.0 * shrink,
-            height: case.tank.height - 2.0 * shrink,
-            bottom_above_axis: case.tank.bottom_above_axis + shrink,
-        }
-    }
-
     /// Distance (m) from a wall at which the repulsion of eq. (9) carries the hydrostatic load of
     /// the bottom row, f/h·F_b(u) = g·depth/dp: the lattice starts there so that settling is short.
     pub fn wall_standoff(case: &Case) -> Real {
