@@ -590,17 +590,22 @@ impl Case {
     }
 
     /// The motion the moment's phase lag is measured against ("against the motion"): the roll
-    /// when it has an amplitude, else the first harmonic component at the case's ω with one
-    /// (a sway or heave case), else the roll.
+    /// when it has an amplitude, else `reference_component`'s (a sway or heave case), else the
+    /// roll.
     pub fn phase_reference(&self) -> Dof {
+        self.reference_component().map_or(Dof::Roll, |h| h.dof)
+    }
+
+    /// With no roll amplitude, the first harmonic component at the case's ω with one: the motion
+    /// a sway or heave case is analysed against. None when the roll has an amplitude.
+    pub fn reference_component(&self) -> Option<&HarmonicSection> {
         if self.motion.roll_amplitude_deg != 0.0 {
-            return Dof::Roll;
+            return None;
         }
         self.motion
             .harmonic
             .iter()
             .find(|h| h.omega == self.motion.omega && h.amplitude != 0.0)
-            .map_or(Dof::Roll, |h| h.dof)
     }
 
     /// Roll amplitude θa (rad).

@@ -335,25 +335,22 @@ pub fn frequency_case(case: &Case, omega: Real, window_scale: Real) -> (Case, Mo
 
 /// First-harmonic amplitude (N·m) of the tank moment if the liquid stayed at rest relative to
 /// the tank, against the case's phase reference: the static moment of the tilted tank under a
-/// roll θa sin ωt; that of the apparent heel under a sway of amplitude A (acceleration A ω²);
+/// roll θa sin ωt (the case's, or a harmonic roll component's); that of the apparent heel under a
+/// sway of amplitude A (acceleration A ω²);
 /// zero under heave, which leaves a level liquid level. Exact from the geometry.
 pub fn quasi_static_amplitude(case: &Case) -> Real {
     let shape = case.tank_shape();
     let area = case.tank.breadth * case.liquid.depth;
     let density = case.liquid.density;
-    let omega = case.motion.omega;
-    let per_width = match case.phase_reference() {
-        Dof::Roll => shape.quasi_static_amplitude(case.roll_amplitude(), area, density),
-        Dof::Sway => {
-            let sway = case
-                .motion
-                .harmonic
-                .iter()
-                .find(|h| h.dof == Dof::Sway && h.omega == omega)
-                .map_or(0.0, |h| h.amplitude);
-            shape.quasi_static_sway_amplitude(sway * omega * omega, area, density)
-        }
-        Dof::Heave => 0.0,
+    let per_width = match case.reference_component() {
+        None => shape.quasi_static_amplitude(case.roll_amplitude(), area, density),
+        Some(h) => match h.dof {
+            Dof::Roll => shape.quasi_static_amplitude(h.amplitude.to_radians(), area, density),
+            Dof::Sway => {
+                shape.quasi_static_sway_amplitude(h.amplitude * h.omega * h.omega, area, density)
+            }
+            Dof::Heave => 0.0,
+        },
     };
     per_width * case.tank.width
 }
