@@ -369,35 +369,40 @@ pub struct Signal {
 /// Column indices (from 0) of time, angle and moment in a signal CSV.
 pub type SignalColumns = [usize; 3];
 
-/// The columns of `timeseries.csv` up to the moment, as every slosh version writes them.
-const TIMESERIES_PREFIX: &str = "t_s,theta_rad,theta_rate_rad_per_s,moment_per_width_Nm_per_m";
-
 /// The columns to read (time, reference, moment): in slosh's own `timeseries.csv`, recognised
-/// by its header, the roll angle or, for `reference` sway or heave, the axis' x or y; in any
-/// other CSV the first three columns, the reference second (only a roll reference is accepted
-/// there, as the file does not say what its second column is).
+/// by its time and moment columns, those and the roll angle or, for `reference` sway or heave,
+/// the axis' x or y, found by name; in any other CSV the first three columns, the reference
+/// second (only a roll reference is accepted there: the file does not say what it holds).
 pub fn signal_columns(text: &str, reference: crate::motion::Dof) -> Result<SignalColumns, String> {
     use crate::motion::Dof;
-    let header = text.lines().next().unwrap_or("").trim();
-    if !header.starts_with(TIMESERIES_PREFIX) {
-        return match reference {
-            Dof::Roll => Ok([0, 1, 2]),
-            other => Err(format!(
-                "--reference {} reads slosh's own timeseries.csv; in another CSV the reference is the second column (use --reference roll)",
-                other.name()
-            )),
-        };
-    }
-    let column = |name: &str| {
-        header.split(',').position(|c| c == name).ok_or_else(|| {
-            format!("this timeseries.csv has no `{name}` column (written by an older slosh): --reference {} needs it", reference.name())
-        })
+    let header: Vec<&str> = text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim()
+        .split(',')
+        .collect();
+    let column = |name: &str| header.iter().position(|c| *c == name);
+    let reference_name = match reference {
+        Dof::Roll => "theta_rad",
+        Dof::Sway => "axis_x_m",
+        Dof::Heave => "axis_y_m",
     };
-    Ok(match reference {
-        Dof::Roll => [0, 1, 3],
-        Dof::Sway => [0, column("axis_x_m")?, 3],
-        Dof::Heave => [0, column("axis_y_m")?, 3],
-    })
+    match (column("t_s"), column("moment_per_width_Nm_per_m")) {
+        (Some(time), Some(moment)) => column(reference_name)
+            .map(|r| [time, r, moment])
+            .ok_or_else(|| {
+                format!(
+                    "this timeseries.csv has no `{reference_name}` column (written by an older slosh): --reference {} needs it",
+                    reference.name()
+                )
+            }),
+        _ if reference == Dof::Roll => Ok([0, 1, 2]),
+        _ => Err(format!(
+            "--reference {} reads slosh's own timeseries.csv; in another CSV the reference is the second column (use --reference roll)",
+            reference.name()
+        )),
+    }
 }
 
 /// Reads the numbers in `columns` (from 0) of every row of a CSV: blank lines and `#` comments
@@ -453,4 +458,25 @@ pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String>
         angles: rows.iter().map(|r| r[1]).collect(),
         moments: rows.iter().map(|r| r[2]).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn timeseries_columns_are_found_by_name() {
+        use crate::motion::Dof;
+        let columns = |dof| signal_columns(TIMESERIES_HEADER, dof).unwrap();
+        assert_eq!(columns(Dof::Roll), [0, 1, 3]);
+        assert_eq!(columns(Dof::Sway), [0, 7, 3]);
+        assert_eq!(columns(Dof::Heave), [0, 8, 3]);
+        // A series written before the axis columns existed still serves the roll.
+        let old = "t_s,theta_rad,theta_rate_rad_per_s,moment_per_width_Nm_per_m,tank_moment_Nm";
+        assert_eq!(signal_columns(old, Dof::Roll), Ok([0, 1, 3]));
+        assert!(signal_columns(old, Dof::Sway)
+            .unwrap_err()
+            .contains("axis_x_m"));
+        assert_eq!(signal_columns("t,angle,M\n0,0,0", Dof::Roll), Ok([0, 1, 2]));
+    }
 }

@@ -176,8 +176,8 @@ enum Command {
         transient_periods: Real,
         /// What the phase lag is measured against: roll (the angle column), or, in slosh's own
         /// timeseries.csv, sway or heave (the axis' x or y).
-        #[arg(long, default_value = "roll", value_parser = ["roll", "sway", "heave"])]
-        reference: String,
+        #[arg(long, default_value = "roll")]
+        reference: slosh::motion::Dof,
     },
 }
 
@@ -294,14 +294,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             omega,
             transient_periods,
             reference,
-        } => {
-            let reference = match reference.as_str() {
-                "sway" => slosh::motion::Dof::Sway,
-                "heave" => slosh::motion::Dof::Heave,
-                _ => slosh::motion::Dof::Roll,
-            };
-            analyze(&signal, omega, transient_periods, reference)
-        }
+        } => analyze(&signal, omega, transient_periods, reference),
     }
 }
 

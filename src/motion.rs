@@ -104,6 +104,18 @@ pub enum Dof {
     Heave,
 }
 
+impl std::str::FromStr for Dof {
+    type Err = String;
+
+    /// The case-file spelling (`Dof::name`).
+    fn from_str(text: &str) -> Result<Self, String> {
+        Dof::ALL
+            .into_iter()
+            .find(|d| d.name() == text)
+            .ok_or_else(|| format!("`{text}`: expected roll, sway or heave"))
+    }
+}
+
 impl Dof {
     /// The case-file spelling.
     pub fn name(self) -> &'static str {
@@ -113,6 +125,9 @@ impl Dof {
             Dof::Heave => "heave",
         }
     }
+
+    /// Every degree of freedom.
+    pub const ALL: [Dof; 3] = [Dof::Roll, Dof::Sway, Dof::Heave];
 
     /// This degree of freedom's coordinate in `pose`: the angle (rad) or the axis' x or y (m).
     pub fn of(self, pose: &Pose) -> Real {
