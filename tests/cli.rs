@@ -31,6 +31,15 @@ fn case_file(dir: &Path, replacements: &[(&str, &str)]) -> PathBuf {
     path
 }
 
+/// A short coarse run: dp = 5 mm, 0.1 s of settling, a half-period ramp, one transient period.
+const SHORT_RUN: [(&str, &str); 5] = [
+    ("particle_spacing", "0.005"),
+    ("boundary_spacing", "0.005"),
+    ("settling_time", "0.1"),
+    ("ramp_periods", "0.5"),
+    ("transient_periods", "1.0"),
+];
+
 fn summary_value(text: &str, key: &str) -> f64 {
     text.lines()
         .find_map(|l| l.strip_prefix(&format!("{key} = ")))
@@ -50,16 +59,7 @@ fn printed_case_is_the_valid_default() {
 #[test]
 fn run_writes_outputs_and_analyze_agrees() {
     let dir = scratch("run");
-    let case = case_file(
-        &dir,
-        &[
-            ("particle_spacing", "0.005"),
-            ("boundary_spacing", "0.005"),
-            ("settling_time", "0.1"),
-            ("ramp_periods", "0.5"),
-            ("transient_periods", "1.0"),
-        ],
-    );
+    let case = case_file(&dir, &SHORT_RUN);
     let out_dir = dir.join("out");
     let printed = slosh_ok(&[
         "run",
@@ -256,19 +256,12 @@ fn sweep_refuses_bad_frequency_lists() {
 #[test]
 fn a_sway_run_is_analysed_against_its_sway() {
     let dir = scratch("sway");
-    let case = case_file(
-        &dir,
-        &[
-            ("particle_spacing", "0.005"),
-            ("boundary_spacing", "0.005"),
-            ("settling_time", "0.1"),
-            ("roll_amplitude_deg", "0.0"),
-            ("omega", "8.0"),
-            ("ramp_periods", "0.5"),
-            ("periods", "2.0"),
-            ("transient_periods", "1.0"),
-        ],
-    );
+    let no_roll = [
+        ("roll_amplitude_deg", "0.0"),
+        ("omega", "8.0"),
+        ("periods", "2.0"),
+    ];
+    let case = case_file(&dir, &[&SHORT_RUN[..], &no_roll].concat());
     let mut text = std::fs::read_to_string(&case).unwrap();
     text.push_str("\n[[motion.harmonic]]\ndof = \"sway\"\namplitude = 0.005\nomega = 8.0\n");
     std::fs::write(&case, text).unwrap();
