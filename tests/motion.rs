@@ -169,4 +169,20 @@ fn sway_below_resonance_lags_the_displacement_by_half_a_period() {
         "moment {:.4} N·m/m against quasi-static {expected:.4}",
         result.response.moment.amplitude
     );
+    // The same tank rolled by the same 1° instead: the two frames are equivalent up to the
+    // roll's own angular acceleration, θ̈ r ≈ ω² r/g = 2% of the tilted gravity at the walls.
+    let mut rolled = case.clone();
+    rolled.motion.harmonic.clear();
+    rolled.motion.roll_amplitude_deg = 1.0;
+    let roll = run_case(&rolled, &mut Silent).expect("the rolling tank stays valid");
+    let roll_lag = roll.response.phase_lag.to_degrees();
+    let amplitudes = result.response.moment.amplitude / roll.response.moment.amplitude;
+    assert!(
+        (amplitudes - 1.0).abs() < 0.03,
+        "sway moment {amplitudes:.4} × the roll's"
+    );
+    assert!(
+        (lag - 180.0 - roll_lag).abs() < 3.0,
+        "sway lag {lag:.1}° vs roll lag {roll_lag:.1}° + 180°"
+    );
 }
