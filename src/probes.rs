@@ -2,6 +2,7 @@
 //! by kernel interpolation (the cubic spline of eq. 1).
 
 use crate::case::Case;
+use crate::neighbors::CellList;
 use crate::solver::Simulation;
 use crate::Real;
 
@@ -107,42 +108,15 @@ pub fn front_position(simulation: &Simulation, case: &Case) -> Real {
 
 /// Index of the largest-x point among the clusters of at least `min_size` points, points being
 /// in one cluster when a chain of distances below `link` joins them; None when no cluster is
-/// that large. A grid of `link`-sized cells keeps the search linear in the number of points.
+/// that large. The project's cell list (cells `link` wide) keeps the search linear.
 fn farthest_in_clusters(x: &[Real], y: &[Real], link: Real, min_size: usize) -> Option<usize> {
-    let n = x.len();
-    if n == 0 {
-        return None;
-    }
-    let min = |v: &[Real]| v.iter().cloned().fold(Real::INFINITY, Real::min);
-    let max = |v: &[Real]| v.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
-    let (x0, y0) = (min(x), min(y));
-    let columns = ((max(x) - x0) / link) as usize + 1;
-    let rows = ((max(y) - y0) / link) as usize + 1;
-    let cell_of = |k: usize| {
-        let (i, j) = (((x[k] - x0) / link) as usize, ((y[k] - y0) / link) as usize);
-        (i.min(columns - 1), j.min(rows - 1))
-    };
-    // Counting sort of the points by cell.
-    let mut starts = vec![0usize; columns * rows + 1];
-    for k in 0..n {
-        let (i, j) = cell_of(k);
-        starts[j * columns + i + 1] += 1;
-    }
-    for c in 0..columns * rows {
-        starts[c + 1] += starts[c];
-    }
-    let mut fill = starts.clone();
-    let mut sorted = vec![0usize; n];
-    for k in 0..n {
-        let (i, j) = cell_of(k);
-        sorted[fill[j * columns + i]] = k;
-        fill[j * columns + i] += 1;
-    }
+    let mut cells = CellList::new(link);
+    cells.build(x, y);
     let link_squared = link * link;
-    let mut visited = vec![false; n];
+    let mut visited = vec![false; x.len()];
     let mut stack = Vec::new();
     let mut farthest: Option<usize> = None;
-    for seed in 0..n {
+    for seed in 0..x.len() {
         if visited[seed] {
             continue;
         }
@@ -154,20 +128,13 @@ fn farthest_in_clusters(x: &[Real], y: &[Real], link: Real, min_size: usize) -> 
             if x[k] > x[tip] {
                 tip = k;
             }
-            let (i, j) = cell_of(k);
-            for cj in j.saturating_sub(1)..=(j + 1).min(rows - 1) {
-                for ci in i.saturating_sub(1)..=(i + 1).min(columns - 1) {
-                    let cell = cj * columns + ci;
-                    for &other in &sorted[starts[cell]..starts[cell + 1]] {
-                        let distance_squared =
-                            (x[other] - x[k]).powi(2) + (y[other] - y[k]).powi(2);
-                        if !visited[other] && distance_squared < link_squared {
-                            visited[other] = true;
-                            stack.push(other);
-                        }
-                    }
+            cells.for_each_candidate(x[k], y[k], |other| {
+                let distance_squared = (x[other] - x[k]).powi(2) + (y[other] - y[k]).powi(2);
+                if !visited[other] && distance_squared < link_squared {
+                    visited[other] = true;
+                    stack.push(other);
                 }
-            }
+            });
         }
         if size >= min_size && farthest.map_or(true, |f| x[tip] > x[f]) {
             farthest = Some(tip);
