@@ -27,7 +27,40 @@ pub enum AnalysisError {
     /// ω is not a positive finite number.
     #[error("omega must be a positive finite number of rad/s, got {0}")]
     InvalidOmega(Real),
+    /// Two samples inside the window are further apart than `MAX_GAP_IN_PERIODS` of a period.
+    #[error(
+        "the signal has a gap of {gap:.4e} s after t = {at:.6} s, more than 1/{} of the period {period:.4e} s: fewer than {} samples per period (or a hole in the data) give no reliable first harmonic",
+        SAMPLES_PER_PERIOD, SAMPLES_PER_PERIOD
+    )]
+    Undersampled {
+        /// The largest gap between samples (s).
+        gap: Real,
+        /// Time of the sample before it (s).
+        at: Real,
+        /// Period 2π/ω (s).
+        period: Real,
+    },
+    /// The phase reference has no first harmonic at ω: a lag behind it means nothing.
+    #[error(
+        "the reference has no first harmonic at ω = {omega} rad/s (amplitude {amplitude:.3e}, largest value {largest:.3e}): there is no motion at ω to measure a phase lag against"
+    )]
+    NoReference {
+        /// ω (rad/s).
+        omega: Real,
+        /// First-harmonic amplitude of the reference.
+        amplitude: Real,
+        /// Largest |value| of the reference in the window.
+        largest: Real,
+    },
 }
+
+/// Fewest samples per period accepted: with the trapezoidal rule a sinusoid sampled 20 times
+/// per period has its first-harmonic amplitude biased by at most (2π/20)²/12 ≈ 0.8%.
+pub const SAMPLES_PER_PERIOD: usize = 20;
+
+/// A reference whose first-harmonic amplitude is below this fraction of its largest value is
+/// taken as no motion at ω (rounding noise of a still or differently moving axis).
+pub const FLAT_REFERENCE_FRACTION: Real = 1e-9;
 
 /// Component of a signal at one frequency: value ≈ amplitude·sin(ωt − phase).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,6 +155,29 @@ fn check_signal(times: &[Real], values: &[Real]) -> Result<(), AnalysisError> {
     Ok(())
 }
 
+/// Refuses a window in which two consecutive samples (the window's ends included) are more
+/// than 1/`SAMPLES_PER_PERIOD` of a period apart.
+fn check_sampling(times: &[Real], omega: Real, window: Window) -> Result<(), AnalysisError> {
+    let period = 2.0 * PI / omega;
+    let limit = period / SAMPLES_PER_PERIOD as Real;
+    let mut previous = window.start;
+    let inside = times
+        .iter()
+        .copied()
+        .filter(|t| *t > window.start && *t < window.end);
+    for t in inside.chain(std::iter::once(window.end)) {
+        if t - previous > limit {
+            return Err(AnalysisError::Undersampled {
+                gap: t - previous,
+                at: previous,
+                period,
+            });
+        }
+        previous = t;
+    }
+    Ok(())
+}
+
 /// Linear interpolation of the signal at time `t` inside its range.
 fn interpolate(times: &[Real], values: &[Real], t: Real) -> Real {
     let k = times.partition_point(|&s| s <= t).clamp(1, times.len() - 1);
@@ -155,6 +211,7 @@ pub fn first_harmonic(
             transient: window.start - first,
         });
     }
+    check_sampling(times, omega, window)?;
     let inside = times
         .iter()
         .zip(values)
@@ -212,7 +269,8 @@ impl Response {
 }
 
 /// Amplitude and phase lag of `moments` against `angles` at ω, as done with the measured signals:
-/// both first harmonics over the same window, the angle's phase as the reference.
+/// both first harmonics over the same window, the angle's phase as the reference. A reference
+/// with no first harmonic at ω is refused (`AnalysisError::NoReference`).
 pub fn response(
     times: &[Real],
     angles: &[Real],
@@ -222,6 +280,18 @@ pub fn response(
 ) -> Result<Response, AnalysisError> {
     let moment = first_harmonic(times, moments, omega, window)?;
     let angle = first_harmonic(times, angles, omega, window)?;
+    let largest = times
+        .iter()
+        .zip(angles)
+        .filter(|(t, _)| **t >= window.start && **t <= window.end)
+        .fold(0.0, |m: Real, (_, a)| m.max(a.abs()));
+    if angle.amplitude == 0.0 || angle.amplitude <= FLAT_REFERENCE_FRACTION * largest {
+        return Err(AnalysisError::NoReference {
+            omega,
+            amplitude: angle.amplitude,
+            largest,
+        });
+    }
     Ok(Response {
         moment,
         angle,

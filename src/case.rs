@@ -33,7 +33,33 @@ pub struct Case {
     /// The motion table named by `motion.table`, read by `Case::load` (not part of the TOML).
     #[serde(skip)]
     pub motion_table: Option<crate::motion::MotionTable>,
+    /// The motion table's CSV text as read, so that a stored case carries its table beside it
+    /// and the fingerprint covers the table's contents, not only its file name.
+    #[serde(skip)]
+    pub motion_table_csv: Option<String>,
 }
+
+/// File name of the motion table stored beside a case written into an output folder.
+pub const STORED_TABLE_NAME: &str = "motion_table.csv";
+
+/// Largest liquid density accepted (kg/m³): above mercury's 13 546 with margin; a larger value
+/// is a typing error, and the pressures it gives overflow the time-step criteria.
+pub const MAX_DENSITY: Real = 25_000.0;
+
+/// Largest numerical sound speed accepted (m/s): above water's physical 1 480 m/s a weakly
+/// compressible model gains nothing, and the step count grows with c_s.
+pub const MAX_SOUND_SPEED: Real = 2_000.0;
+
+/// Largest |`tank.bottom_above_axis`| accepted, in units of the tank's larger side: further off
+/// the axis the rotation's accelerations, not the liquid, set every number.
+pub const MAX_AXIS_DISTANCE_IN_TANK_SIZES: Real = 50.0;
+
+/// Most particles (fluid and boundary) a case may have: 2D runs beyond this do not fit any
+/// machine this tool targets (about 1 KiB of memory per particle).
+pub const MAX_PARTICLES: Real = 5.0e7;
+
+/// Largest total roll angle (degrees) of heel, harmonic roll and table together.
+pub const MAX_ROLL_DEG: Real = 45.0;
 
 /// A free-surface elevation gauge: the vertical line x = `x` of tank coordinates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -315,7 +341,7 @@ impl Case {
     pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CaseError::Parse(format!("reading {}: {e}", path.display())))?;
-        let mut case = Case::from_toml(&text)?;
+        let mut case = Case::parse(&text)?;
         if let Some(table) = &case.motion.table {
             let table_path = path
                 .parent()
@@ -336,15 +362,23 @@ impl Case {
                     allowed: format!("must be a CSV of t_s,x_m,y_m,angle_deg: {e}"),
                 })?;
             case.motion_table = Some(parsed);
+            case.motion_table_csv = Some(text);
         }
+        case.validate()?;
         Ok(case)
     }
 
-    /// Parses and validates a case from TOML text.
+    /// Parses and validates a case from TOML text (a case naming a motion table must be read
+    /// with `Case::load`, which finds the table beside the file).
     pub fn from_toml(text: &str) -> Result<Case, CaseError> {
-        let case: Case = toml::from_str(text).map_err(|e| CaseError::Parse(e.to_string()))?;
+        let case = Case::parse(text)?;
         case.validate()?;
         Ok(case)
+    }
+
+    /// Parses TOML text into a case without validating it.
+    fn parse(text: &str) -> Result<Case, CaseError> {
+        toml::from_str(text).map_err(|e| CaseError::Parse(e.to_string()))
     }
 
     /// The case as TOML text.
@@ -358,11 +392,14 @@ impl Case {
         positive("tank.breadth", t.breadth)?;
         positive("tank.height", t.height)?;
         positive("tank.width", t.width)?;
-        if !t.bottom_above_axis.is_finite() {
+        let axis_limit = MAX_AXIS_DISTANCE_IN_TANK_SIZES * t.breadth.max(t.height);
+        if !(t.bottom_above_axis.is_finite() && t.bottom_above_axis.abs() <= axis_limit) {
             return Err(invalid(
                 "tank.bottom_above_axis",
                 t.bottom_above_axis,
-                "must be a finite number of metres",
+                format!(
+                    "must be a finite number of metres within {MAX_AXIS_DISTANCE_IN_TANK_SIZES} tank sizes of the axis, |d| ≤ {axis_limit}"
+                ),
             ));
         }
         let l = &self.liquid;
@@ -375,6 +412,13 @@ impl Case {
             ));
         }
         positive("liquid.density", l.density)?;
+        if l.density > MAX_DENSITY {
+            return Err(invalid(
+                "liquid.density",
+                l.density,
+                format!("must be at most {MAX_DENSITY} kg/m³ (mercury is 13 546)"),
+            ));
+        }
         let s = &self.sph;
         positive("sph.particle_spacing", s.particle_spacing)?;
         if s.particle_spacing * MIN_DEPTH_IN_SPACINGS > l.depth {
@@ -396,6 +440,15 @@ impl Case {
             ));
         }
         positive("sph.sound_speed", s.sound_speed)?;
+        if s.sound_speed > MAX_SOUND_SPEED {
+            return Err(invalid(
+                "sph.sound_speed",
+                s.sound_speed,
+                format!(
+                    "must be at most {MAX_SOUND_SPEED} m/s (water's physical sound speed is 1480 m/s; weakly compressible SPH uses about 10 times the largest flow speed)"
+                ),
+            ));
+        }
         non_negative("sph.viscosity_alpha", s.viscosity_alpha)?;
         positive(
             "sph.boundary_force_coefficient",
@@ -429,6 +482,24 @@ impl Case {
                 format!(
                     "does not fit the resolution: must be at least 10 particle spacings ({} m)",
                     10.0 * s.particle_spacing
+                ),
+            ));
+        }
+        let (fluid, boundary) = self.estimated_particles();
+        if fluid + boundary > MAX_PARTICLES {
+            return Err(invalid(
+                if fluid > boundary {
+                    "sph.particle_spacing"
+                } else {
+                    "sph.boundary_spacing"
+                },
+                if fluid > boundary {
+                    s.particle_spacing
+                } else {
+                    s.boundary_spacing
+                },
+                format!(
+                    "gives about {fluid:.3e} fluid and {boundary:.3e} boundary particles, above the {MAX_PARTICLES:.0e} any machine can hold (about 1 KiB each)"
                 ),
             ));
         }
@@ -496,6 +567,9 @@ impl Case {
             positive("motion.harmonic.omega", h.omega)?;
         }
         self.validate_regions()?;
+        self.validate_table()?;
+        validate_names("gauges.name", self.gauges.iter().map(|g| g.name.as_str()))?;
+        validate_names("probes.name", self.probes.iter().map(|p| p.name.as_str()))?;
         for g in &self.gauges {
             if !(g.x.is_finite() && g.x.abs() < 0.5 * t.breadth) {
                 return Err(invalid(
@@ -528,6 +602,54 @@ impl Case {
                     ),
                 ));
             }
+        }
+        Ok(())
+    }
+
+    /// A named motion table must be loaded (`Case::load`), end after t = 0 (a table that ends before the motion starts does nothing), and keep the
+    /// total roll angle (heel, harmonic roll and table) below 45 degrees, as the harmonic roll.
+    fn validate_table(&self) -> Result<(), CaseError> {
+        let Some(name) = &self.motion.table else {
+            return Ok(());
+        };
+        let Some(table) = &self.motion_table else {
+            return Err(CaseError::Invalid {
+                field: "motion.table",
+                value: name.clone(),
+                allowed: "names a file relative to the case file: read the case with Case::load (a case given as text cannot find it)".into(),
+            });
+        };
+        let end = *table.times.last().expect("a table has two rows");
+        if end <= 0.0 {
+            return Err(CaseError::Invalid {
+                field: "motion.table",
+                value: name.clone(),
+                allowed: format!(
+                    "must reach past the start of the motion (t = 0 s): its last time is {end} s, so it would never move the tank"
+                ),
+            });
+        }
+        let m = &self.motion;
+        let harmonic_roll: Real = m
+            .harmonic
+            .iter()
+            .filter(|h| h.dof == Dof::Roll)
+            .map(|h| h.amplitude.abs())
+            .sum();
+        let table_roll = table
+            .angle
+            .iter()
+            .fold(0.0, |a: Real, v| a.max(v.abs()))
+            .to_degrees();
+        let total = m.heel_deg.abs() + m.roll_amplitude_deg.abs() + harmonic_roll + table_roll;
+        if total >= MAX_ROLL_DEG {
+            return Err(CaseError::Invalid {
+                field: "motion.table",
+                value: name.clone(),
+                allowed: format!(
+                    "its largest angle {table_roll:.3}° with the heel and harmonic roll makes {total:.3}°: the total roll must stay below {MAX_ROLL_DEG} degrees"
+                ),
+            });
         }
         Ok(())
     }
@@ -636,13 +758,93 @@ impl Case {
         case
     }
 
-    /// A stable hash of the case's TOML text (FNV-1a, 64 bit), to tell results of different
-    /// cases apart.
+    /// A stable hash (FNV-1a, 64 bit) of everything that sets the case's results: its TOML text
+    /// without the table's file name, and the table's contents. A case moved with its table
+    /// into an output folder keeps its fingerprint; an edited table changes it.
     pub fn fingerprint(&self) -> u64 {
-        self.to_toml().bytes().fold(0xcbf29ce484222325, |h, b| {
-            (h ^ b as u64).wrapping_mul(0x100000001b3)
-        })
+        let mut without_path = self.clone();
+        without_path.motion.table = None;
+        let hash = fnv1a(FNV_OFFSET, without_path.to_toml().as_bytes());
+        match &self.motion_table_csv {
+            None => hash,
+            Some(csv) => fnv1a(fnv1a(hash, b"\0motion table\0"), csv.as_bytes()),
+        }
     }
+
+    /// The files that store this case in an output folder, as (file name, contents): `case.toml`
+    /// and, with a motion table, the table beside it under `STORED_TABLE_NAME`, so that the stored
+    /// case can be loaded (and re-run) from the folder alone.
+    pub fn stored_files(&self) -> Vec<(&'static str, String)> {
+        let mut case = self.clone();
+        let mut files = Vec::new();
+        if let (Some(_), Some(csv)) = (&case.motion.table, &self.motion_table_csv) {
+            case.motion.table = Some(STORED_TABLE_NAME.to_string());
+            files.push((STORED_TABLE_NAME, csv.clone()));
+        }
+        files.insert(0, ("case.toml", case.to_toml()));
+        files
+    }
+
+    /// Fluid particles of the initial lattice, estimated from the liquid's area (the lattice
+    /// itself is never built for the estimate), and boundary particles from the walls' length.
+    pub fn estimated_particles(&self) -> (Real, Real) {
+        let dp = self.sph.particle_spacing;
+        let area = match &self.liquid.regions {
+            Some(regions) => regions
+                .iter()
+                .map(|[x0, y0, x1, y1]| (x1 - x0).abs() * (y1 - y0).abs())
+                .sum(),
+            None => self.tank.breadth * self.liquid.depth,
+        };
+        let perimeter = 2.0 * (self.tank.breadth + self.tank.height);
+        (area / (dp * dp), perimeter / self.sph.boundary_spacing)
+    }
+}
+
+/// Gauge or probe names become CSV column names: each must be non-empty, unique in its list,
+/// and made of letters, digits, `_`, `-` and `.` only (a comma or quote would break the CSV).
+fn validate_names<'a>(
+    field: &'static str,
+    names: impl Iterator<Item = &'a str>,
+) -> Result<(), CaseError> {
+    let mut seen: Vec<&str> = Vec::new();
+    for name in names {
+        let allowed_chars = name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+        if name.is_empty() || !allowed_chars {
+            return Err(CaseError::Invalid {
+                field,
+                value: format!("{name:?}"),
+                allowed: "must be a non-empty name of letters, digits, `_`, `-` and `.` (it becomes a CSV column name)".into(),
+            });
+        }
+        if seen.contains(&name) {
+            return Err(CaseError::Invalid {
+                field,
+                value: format!("{name:?}"),
+                allowed: "must be unique: two columns of gauges.csv would have the same name"
+                    .into(),
+            });
+        }
+        seen.push(name);
+    }
+    Ok(())
+}
+
+/// FNV-1a's 64-bit offset basis.
+const FNV_OFFSET: u64 = 0xcbf29ce484222325;
+
+/// FNV-1a (64 bit) of `bytes`, continuing from `hash` (`FNV_OFFSET` to start).
+pub fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(hash, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+}
+
+/// FNV-1a (64 bit) of `bytes` as 16 hexadecimal digits: the checksums of stored results.
+pub fn checksum(bytes: &[u8]) -> String {
+    format!("{:016x}", fnv1a(FNV_OFFSET, bytes))
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use crate::run::{Observer, RunResult, Sample};
 use crate::solver::Simulation;
 use crate::Real;
+use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -26,10 +27,25 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&temporary, path)
 }
 
+/// `path` with `.partial` appended: where an output is written until it is complete.
+pub fn partial_path(path: &Path) -> PathBuf {
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    PathBuf::from(partial)
+}
+
+/// Wraps an I/O error so that its message names the file.
+pub fn naming(path: &Path) -> impl Fn(std::io::Error) -> std::io::Error + '_ {
+    move |error| std::io::Error::new(error.kind(), format!("{}: {error}", path.display()))
+}
+
 /// Writes `timeseries.csv` rows (at most one per `interval` seconds, every step if 0) and
-/// VTK snapshots every `vtk_interval` seconds (never if `None`).
+/// VTK snapshots every `vtk_interval` seconds (never if `None`). The time series and the gauges
+/// are written under `.partial` names and renamed by `finish`, so an interrupted run never
+/// leaves a file that looks complete; every write error names its file.
 pub struct RunWriter {
     series: BufWriter<File>,
+    series_path: PathBuf,
     width: Real,
     interval: Real,
     next_row: Real,
@@ -40,6 +56,7 @@ pub struct RunWriter {
 /// Writes `gauges.csv`: the case's gauges and probes every `run.probe_interval` seconds.
 struct ProbeWriter {
     file: BufWriter<File>,
+    path: PathBuf,
     case: crate::case::Case,
     next: Real,
 }
@@ -69,14 +86,16 @@ impl RunWriter {
         interval: Real,
         vtk_interval: Option<Real>,
     ) -> std::io::Result<Self> {
-        let mut series = BufWriter::new(File::create(series_path)?);
-        writeln!(series, "{TIMESERIES_HEADER}")?;
+        let partial = partial_path(series_path);
+        let mut series = BufWriter::new(File::create(&partial).map_err(naming(&partial))?);
+        writeln!(series, "{TIMESERIES_HEADER}").map_err(naming(&partial))?;
         let vtk = match vtk_interval {
             Some(every) => Some(VtkSeries::create(&dir.join("vtk"), every)?),
             None => None,
         };
         Ok(Self {
             series,
+            series_path: series_path.to_path_buf(),
             width,
             interval,
             next_row: Real::NEG_INFINITY,
@@ -90,10 +109,13 @@ impl RunWriter {
         if case.gauges.is_empty() && case.probes.is_empty() {
             return Ok(self);
         }
-        let mut file = BufWriter::new(File::create(dir.join("gauges.csv"))?);
-        writeln!(file, "{}", crate::probes::header(case))?;
+        let path = dir.join("gauges.csv");
+        let partial = partial_path(&path);
+        let mut file = BufWriter::new(File::create(&partial).map_err(naming(&partial))?);
+        writeln!(file, "{}", crate::probes::header(case)).map_err(naming(&partial))?;
         self.probes = Some(ProbeWriter {
             file,
+            path,
             case: case.clone(),
             next: 0.0,
         });
@@ -115,18 +137,28 @@ impl RunWriter {
             s.pose.offset[0],
             s.pose.offset[1]
         )
+        .map_err(naming(&partial_path(&self.series_path)))
     }
 
-    /// Flushes the files (also done when dropped).
+    /// Flushes the files and gives them their final names (the VTK index is kept current).
     pub fn finish(&mut self) -> std::io::Result<()> {
-        self.series.flush()?;
+        let partial = partial_path(&self.series_path);
+        self.series.flush().map_err(naming(&partial))?;
+        std::fs::rename(&partial, &self.series_path).map_err(naming(&self.series_path))?;
         if let Some(probes) = &mut self.probes {
-            probes.file.flush()?;
+            let partial = partial_path(&probes.path);
+            probes.file.flush().map_err(naming(&partial))?;
+            std::fs::rename(&partial, &probes.path).map_err(naming(&probes.path))?;
         }
         if let Some(vtk) = &mut self.vtk {
             vtk.write_index()?;
         }
         Ok(())
+    }
+
+    /// The final path of the time series.
+    pub fn series_path(&self) -> &Path {
+        &self.series_path
     }
 }
 
@@ -144,7 +176,8 @@ impl Observer for RunWriter {
             if simulation.time() + 1e-12 >= probes.next {
                 let values = crate::probes::row(simulation, &probes.case);
                 let text: Vec<String> = values.iter().map(|v| format!("{v:.6e}")).collect();
-                writeln!(probes.file, "{}", text.join(","))?;
+                writeln!(probes.file, "{}", text.join(","))
+                    .map_err(naming(&partial_path(&probes.path)))?;
                 probes.next += probes.case.run.probe_interval;
             }
         }
@@ -163,7 +196,7 @@ pub struct VtkSeries {
 impl VtkSeries {
     /// Creates the folder; a frame is written every `interval` seconds of simulated time.
     pub fn create(dir: &Path, interval: Real) -> std::io::Result<Self> {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).map_err(naming(dir))?;
         Ok(Self {
             dir: dir.to_path_buf(),
             interval,
@@ -180,8 +213,10 @@ impl VtkSeries {
         let k = self.frames.len();
         let fluid_name = format!("fluid_{k:05}.vtu");
         let boundary_name = format!("boundary_{k:05}.vtu");
-        write_fluid_vtu(&self.dir.join(&fluid_name), simulation)?;
-        write_boundary_vtu(&self.dir.join(&boundary_name), simulation)?;
+        let (fluid_path, boundary_path) =
+            (self.dir.join(&fluid_name), self.dir.join(&boundary_name));
+        write_fluid_vtu(&fluid_path, simulation).map_err(naming(&fluid_path))?;
+        write_boundary_vtu(&boundary_path, simulation).map_err(naming(&boundary_path))?;
         self.frames
             .push((simulation.time(), fluid_name, boundary_name));
         self.next += self.interval;
@@ -192,23 +227,28 @@ impl VtkSeries {
     /// Writes `fluid.pvd` and `boundary.pvd`.
     pub fn write_index(&self) -> std::io::Result<()> {
         for (name, pick) in [("fluid.pvd", 0), ("boundary.pvd", 1)] {
-            let mut out = BufWriter::new(File::create(self.dir.join(name))?);
-            writeln!(out, "<?xml version=\"1.0\"?>")?;
-            writeln!(
-                out,
-                "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>"
-            )?;
-            for (t, fluid, boundary) in &self.frames {
-                let file = if pick == 0 { fluid } else { boundary };
-                writeln!(
-                    out,
-                    "<DataSet timestep=\"{t:.6}\" part=\"0\" file=\"{file}\"/>"
-                )?;
-            }
-            writeln!(out, "</Collection>\n</VTKFile>")?;
-            out.flush()?;
+            let path = self.dir.join(name);
+            self.write_index_file(&path, pick).map_err(naming(&path))?;
         }
         Ok(())
+    }
+
+    fn write_index_file(&self, path: &Path, pick: usize) -> std::io::Result<()> {
+        let mut out = BufWriter::new(File::create(path)?);
+        writeln!(out, "<?xml version=\"1.0\"?>")?;
+        writeln!(
+            out,
+            "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>"
+        )?;
+        for (t, fluid, boundary) in &self.frames {
+            let file = if pick == 0 { fluid } else { boundary };
+            writeln!(
+                out,
+                "<DataSet timestep=\"{t:.6}\" part=\"0\" file=\"{file}\"/>"
+            )?;
+        }
+        writeln!(out, "</Collection>\n</VTKFile>")?;
+        out.flush()
     }
 }
 
@@ -310,48 +350,150 @@ pub fn write_boundary_vtu(path: &Path, simulation: &Simulation) -> std::io::Resu
     )
 }
 
-/// The summary of a run as `key = value` lines (TOML), units in the keys.
-pub fn summary_text(result: &RunResult, omega: Real, wall_seconds: Real) -> String {
-    let r = &result.response;
-    format!(
-        "# slosh {} run summary\n\
-         omega_rad_per_s = {omega}\n\
-         moment_amplitude_per_width_Nm_per_m = {:.6e}\n\
-         tank_moment_amplitude_Nm = {:.6e}\n\
-         phase_lag_deg = {:.3}\n\
-         phase_reference = \"{}\"\n\
-         in_phase_Nm = {:.6e}\n\
-         counteracting_Nm = {:.6e}\n\
-         analysis_start_s = {:.6}\n\
-         analysis_end_s = {:.6}\n\
-         analysis_periods = {}\n\
-         settling_time_s = {}\n\
-         settling_steps = {}\n\
-         settling_residual_speed_m_per_s = {:.4e}\n\
-         steps = {}\n\
-         mean_dt_s = {:.4e}\n\
-         fluid_particles = {}\n\
-         boundary_particles = {}\n\
-         wall_seconds = {:.2}\n",
-        env!("CARGO_PKG_VERSION"),
-        r.moment.amplitude,
-        result.tank_moment_amplitude(),
-        r.phase_lag.to_degrees(),
-        result.phase_reference.name(),
-        r.in_phase() * result.width,
-        r.counteracting() * result.width,
-        r.window.start,
-        r.window.end,
-        r.window.periods,
-        result.settling_time,
-        result.settling_steps,
-        result.settling_residual_speed,
-        result.steps,
-        result.mean_dt,
-        result.fluid_particles,
-        result.boundary_particles,
-        wall_seconds,
-    )
+/// The summary of a run (`summary.toml`), units in the keys. Written with the `toml`
+/// serializer, so it is valid TOML whatever the numbers; a phase that does not exist (no motion
+/// at ω) is left out with a note instead of written as NaN.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Version of slosh that ran the case.
+    pub slosh_version: String,
+    /// `finished`, or `failed` (with `error`).
+    pub status: String,
+    /// Why the run failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Roll frequency ω (rad/s).
+    pub omega_rad_per_s: Real,
+    /// First-harmonic moment amplitude per unit width (N·m/m).
+    #[serde(rename = "moment_amplitude_per_width_Nm_per_m")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment_amplitude_per_width: Option<Real>,
+    /// First-harmonic tank moment amplitude (N·m).
+    #[serde(rename = "tank_moment_amplitude_Nm")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tank_moment_amplitude: Option<Real>,
+    /// Phase lag behind the reference (degrees); absent when there is no motion at ω.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_lag_deg: Option<Real>,
+    /// What the lag is measured against (`roll`, `sway`, `heave`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_reference: Option<String>,
+    /// Why there is no phase lag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_note: Option<String>,
+    /// In-phase part M·cos φ (N·m).
+    #[serde(rename = "in_phase_Nm")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub in_phase: Option<Real>,
+    /// Counteracting part M·sin φ (N·m).
+    #[serde(rename = "counteracting_Nm")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub counteracting: Option<Real>,
+    /// Analysis window start (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis_start_s: Option<Real>,
+    /// Analysis window end (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis_end_s: Option<Real>,
+    /// Whole periods analysed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis_periods: Option<usize>,
+    /// Settling duration (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling_time_s: Option<Real>,
+    /// Steps of the settling.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling_steps: Option<u64>,
+    /// Largest particle speed at the end of settling (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling_residual_speed_m_per_s: Option<Real>,
+    /// Steps of the motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
+    /// Mean time step of the motion (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean_dt_s: Option<Real>,
+    /// Fluid particles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fluid_particles: Option<usize>,
+    /// Boundary particles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boundary_particles: Option<usize>,
+    /// Wall-clock seconds of the whole run.
+    pub wall_seconds: Real,
+}
+
+impl RunSummary {
+    /// The summary of a finished run.
+    pub fn finished(result: &RunResult, omega: Real, wall_seconds: Real) -> Self {
+        let r = &result.response;
+        let has_phase = r.phase_lag.is_finite();
+        let phase = |value: Real| has_phase.then_some(value);
+        Self {
+            slosh_version: env!("CARGO_PKG_VERSION").to_string(),
+            status: "finished".into(),
+            error: None,
+            omega_rad_per_s: omega,
+            moment_amplitude_per_width: Some(r.moment.amplitude),
+            tank_moment_amplitude: Some(result.tank_moment_amplitude()),
+            phase_lag_deg: phase(r.phase_lag.to_degrees()),
+            phase_reference: Some(result.phase_reference.name().to_string()),
+            phase_note: (!has_phase).then(|| {
+                "no phase lag: the phase reference has no motion at ω (e.g. a tabulated motion only)"
+                    .to_string()
+            }),
+            in_phase: phase(r.in_phase() * result.width),
+            counteracting: phase(r.counteracting() * result.width),
+            analysis_start_s: Some(r.window.start),
+            analysis_end_s: Some(r.window.end),
+            analysis_periods: Some(r.window.periods),
+            settling_time_s: Some(result.settling_time),
+            settling_steps: Some(result.settling_steps),
+            settling_residual_speed_m_per_s: Some(result.settling_residual_speed),
+            steps: Some(result.steps),
+            mean_dt_s: Some(result.mean_dt),
+            fluid_particles: Some(result.fluid_particles),
+            boundary_particles: Some(result.boundary_particles),
+            wall_seconds,
+        }
+    }
+
+    /// The summary of a run that failed with `error`.
+    pub fn failed(error: &str, omega: Real, wall_seconds: Real) -> Self {
+        Self {
+            slosh_version: env!("CARGO_PKG_VERSION").to_string(),
+            status: "failed".into(),
+            error: Some(error.to_string()),
+            omega_rad_per_s: omega,
+            moment_amplitude_per_width: None,
+            tank_moment_amplitude: None,
+            phase_lag_deg: None,
+            phase_reference: None,
+            phase_note: None,
+            in_phase: None,
+            counteracting: None,
+            analysis_start_s: None,
+            analysis_end_s: None,
+            analysis_periods: None,
+            settling_time_s: None,
+            settling_steps: None,
+            settling_residual_speed_m_per_s: None,
+            steps: None,
+            mean_dt_s: None,
+            fluid_particles: None,
+            boundary_particles: None,
+            wall_seconds,
+        }
+    }
+
+    /// The TOML text of `summary.toml`, with a first comment line.
+    pub fn to_toml(&self) -> String {
+        format!(
+            "# slosh {} run summary\n{}",
+            self.slosh_version,
+            toml::to_string(self).expect("a summary serialises")
+        )
+    }
 }
 
 /// A measured signal: time (s), roll angle (any unit), moment (any unit), from a CSV file with a
@@ -406,8 +548,9 @@ pub fn signal_columns(text: &str, reference: crate::motion::Dof) -> Result<Signa
 }
 
 /// Reads the numbers in `columns` (from 0) of every row of a CSV: blank lines and `#` comments
-/// are skipped, a first row that is not numeric is taken as the header. `what` names the
-/// columns in error messages, which give the line number.
+/// are skipped, a first row that is not numeric is taken as the header. Every row must have as
+/// many fields as the first (header or data), so a row cut short is an error, not data. `what`
+/// names the columns in error messages, which give the line number.
 pub fn read_number_rows(
     text: &str,
     columns: &[usize],
@@ -415,12 +558,24 @@ pub fn read_number_rows(
 ) -> Result<Vec<Vec<Real>>, String> {
     let mut rows: Vec<Vec<Real>> = Vec::new();
     let mut first = true;
+    let mut field_count = None;
     for (number, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        match field_count {
+            None => field_count = Some(fields.len()),
+            Some(count) if count != fields.len() => {
+                return Err(format!(
+                    "line {}: {} fields where the first row has {count} (a row cut short or malformed): `{line}`",
+                    number + 1,
+                    fields.len()
+                ))
+            }
+            Some(_) => {}
+        }
         let parsed: Option<Vec<Real>> = columns
             .iter()
             .map(|&c| fields.get(c).and_then(|f| f.parse::<Real>().ok()))
@@ -447,8 +602,15 @@ pub fn read_number_rows(
 }
 
 /// Reads a signal CSV (one optional header line, `#` comments allowed), taking time, angle and
-/// moment from `columns`.
+/// moment from `columns`. The text must end with a newline: a last row without one may have
+/// been cut mid-number by an interrupted writer, and would be read as a wrong value.
 pub fn read_signal(text: &str, columns: SignalColumns) -> Result<Signal, String> {
+    if !text.is_empty() && !text.ends_with('\n') {
+        let last = text.lines().last().unwrap_or("");
+        return Err(format!(
+            "the last line `{last}` has no line end: the file may have been cut while it was written (add a newline if the row is complete)"
+        ));
+    }
     let rows = read_number_rows(text, &columns, "time, angle, moment")?;
     if rows.len() < 2 {
         return Err("the signal has fewer than two samples".into());

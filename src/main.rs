@@ -5,7 +5,8 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use slosh::analysis::{response, whole_period_window};
 use slosh::case::{Case, DEFAULT_CASE_TOML};
-use slosh::io::{read_signal, signal_columns, summary_text, RunWriter};
+use slosh::folders::RunFolder;
+use slosh::io::{read_signal, signal_columns, RunSummary, RunWriter};
 use slosh::run::{run_case, Observer, Sample};
 use slosh::solver::Simulation;
 use slosh::Real;
@@ -54,6 +55,10 @@ struct Cli {
     /// comma-separated thread counts to time each resolution with (default 1,2).
     #[arg(long, global = true, value_delimiter = ',')]
     threads: Vec<usize>,
+    /// Lift the soft memory limit (4 GiB) on a run, sweep or validation; the machine's own
+    /// memory stays a hard limit.
+    #[arg(long, global = true)]
+    allow_large: bool,
 }
 
 #[derive(Subcommand)]
@@ -181,10 +186,26 @@ enum Command {
     },
 }
 
-fn main() -> Result<()> {
-    let cli = Cli::parse();
-    if let Some(bad) = cli.threads.iter().find(|&&t| t == 0) {
-        bail!("--threads must be at least 1, got {bad}");
+fn main() -> std::process::ExitCode {
+    // A user's error is reported by its message and causes, never a stack trace, whatever
+    // RUST_BACKTRACE says; anyhow reads RUST_LIB_BACKTRACE first. Panics keep theirs.
+    std::env::set_var("RUST_LIB_BACKTRACE", "0");
+    match run_cli(Cli::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            for cause in error.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_cli(cli: Cli) -> Result<()> {
+    let most = slosh::resources::max_threads();
+    if let Some(bad) = cli.threads.iter().find(|&&t| t == 0 || t > most) {
+        bail!("--threads must be from 1 to {most} (8 per core of this machine), got {bad}");
     }
     let is_bench = matches!(cli.command, Command::Bench { .. });
     if !is_bench && cli.threads.len() > 1 {
@@ -210,6 +231,7 @@ fn main() -> Result<()> {
 
 /// Runs the parsed command.
 fn dispatch(cli: Cli) -> Result<()> {
+    let allow_large = cli.allow_large;
     match cli.command {
         Command::Run {
             case,
@@ -227,6 +249,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             },
             &out,
             vtk_every,
+            allow_large,
         ),
         Command::Sweep {
             case,
@@ -246,6 +269,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             reference.as_deref(),
             &surface_omegas,
             window_scale,
+            allow_large,
         ),
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
         Command::Bench {
@@ -284,7 +308,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             list,
             refine,
             out,
-        } => validate(only.as_deref(), list, refine, &out),
+        } => validate(only.as_deref(), list, refine, &out, allow_large),
         Command::Case => {
             say_raw!("{DEFAULT_CASE_TOML}");
             Ok(())
@@ -338,6 +362,7 @@ fn run(
     overrides: Overrides,
     out: &Path,
     vtk_every: Option<Real>,
+    allow_large: bool,
 ) -> Result<()> {
     let mut case = load_case(case_path)?;
     if let Some(omega) = overrides.omega {
@@ -361,8 +386,20 @@ fn run(
             bail!("--vtk-every must be a positive number of seconds, got {every}");
         }
     }
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    std::fs::write(out.join("case.toml"), case.to_toml())?;
+    slosh::resources::check(&case, 1, allow_large, "this run")?;
+    let (folder, removed) = RunFolder::open(out)?;
+    if !removed.is_empty() {
+        say!(
+            "# {} held an earlier run: its outputs were removed ({})",
+            out.display(),
+            removed
+                .iter()
+                .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    folder.write_case(&case)?;
     let writer = RunWriter::create(out, case.tank.width, case.run.output_interval, vtk_every)?
         .with_probes(out, &case)?;
     let bar = ProgressBar::new(1000);
@@ -373,26 +410,38 @@ fn run(
     let mut observer = CliObserver { writer, bar };
     let started = Instant::now();
     let result = run_case(&case, &mut observer);
-    observer.writer.finish()?;
     observer.bar.finish_and_clear();
+    // The time series is kept either way: up to the failure, or whole.
+    let finished_writing = observer.writer.finish();
+    let wall = started.elapsed().as_secs_f64();
     let result = match result {
         Ok(result) => result,
         Err(error) => {
-            std::fs::write(
-                out.join("summary.toml"),
-                format!("# run failed\nerror = {:?}\n", error.to_string()),
-            )?;
+            let summary = RunSummary::failed(&error.to_string(), case.motion.omega, wall);
+            folder.save_summary(&summary)?;
+            finished_writing?;
             bail!(
                 "{error}\n(the time series up to the failure is in {})",
                 out.join("timeseries.csv").display()
             );
         }
     };
-    let summary = summary_text(&result, case.motion.omega, started.elapsed().as_secs_f64());
-    std::fs::write(out.join("summary.toml"), &summary)?;
-    say_raw!("{summary}");
-    say!("# outputs in {}", out.display());
-    Ok(())
+    let summary = RunSummary::finished(&result, case.motion.omega, wall);
+    let saved = match finished_writing {
+        Ok(()) => folder.save_summary(&summary).map_err(anyhow::Error::from),
+        Err(error) => Err(error.into()),
+    };
+    say_raw!("{}", summary.to_toml());
+    match saved {
+        Ok(_) => {
+            say!("# outputs in {}", out.display());
+            Ok(())
+        }
+        // The computation is done: its summary is above, whatever could not be saved.
+        Err(error) => Err(error.context(
+            "the run finished, but its outputs could not all be saved: the summary is printed above",
+        )),
+    }
 }
 
 fn analyze(
@@ -430,27 +479,6 @@ fn analyze(
     say!("in_phase = {:.6e}", r.in_phase());
     say!("counteracting = {:.6e}", r.counteracting());
     Ok(())
-}
-
-/// Parses `FROM:TO:COUNT`.
-fn parse_range(text: &str) -> Result<Vec<Real>> {
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        bail!("--range must be FROM:TO:COUNT, got `{text}`");
-    }
-    let from: Real = parts[0]
-        .parse()
-        .with_context(|| format!("--range FROM `{}`", parts[0]))?;
-    let to: Real = parts[1]
-        .parse()
-        .with_context(|| format!("--range TO `{}`", parts[1]))?;
-    let count: usize = parts[2]
-        .parse()
-        .with_context(|| format!("--range COUNT `{}`", parts[2]))?;
-    if count == 0 {
-        bail!("--range COUNT must be at least 1");
-    }
-    Ok(slosh::sweep::evenly_spaced(from, to, count))
 }
 
 /// Progress of a sweep: one overall bar and a line per running frequency.
@@ -502,6 +530,10 @@ impl slosh::sweep::SweepObserver for SweepBars {
         }
     }
 
+    fn rejected(&self, rejected: &slosh::sweep::Rejected) {
+        self.multi.suspend(|| eprintln!("warning: {rejected}"));
+    }
+
     fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
         let mut running = self.running.lock().expect("not poisoned");
         if let Some(k) = running.iter().position(|(w, _)| *w == result.omega) {
@@ -513,7 +545,7 @@ impl slosh::sweep::SweepObserver for SweepBars {
         let how = if computed { "computed" } else { "already done" };
         self.multi.suspend(|| {
             say!(
-                "ω = {:.3} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
+                "ω = {} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
                 result.omega,
                 result.amplitude_nm,
                 result.phase_lag_deg
@@ -532,34 +564,62 @@ fn sweep(
     reference: Option<&Path>,
     surface_omegas: &[Real],
     window_scale: Real,
+    allow_large: bool,
 ) -> Result<()> {
     let case = load_case(case_path)?;
-    let omegas = match (omegas, range) {
+    let asked = match (omegas, range) {
         (Some(list), _) => list,
-        (None, Some(range)) => parse_range(range)?,
+        (None, Some(range)) => slosh::sweep::parse_range(range).map_err(anyhow::Error::msg)?,
         (None, None) => slosh::sweep::paper_omegas(),
     };
-    if let Some(bad) = omegas.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+    if asked.len() > slosh::sweep::MAX_FREQUENCIES {
+        bail!(
+            "a sweep takes at most {} frequencies, got {}",
+            slosh::sweep::MAX_FREQUENCIES,
+            asked.len()
+        );
+    }
+    if let Some(bad) = asked.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
         bail!("every frequency must be a positive number of rad/s, got {bad}");
     }
-    if !(window_scale.is_finite() && window_scale > 0.0) {
-        bail!("--window-scale must be positive, got {window_scale}");
+    if !(window_scale.is_finite() && window_scale > 0.0 && window_scale <= 100.0) {
+        bail!("--window-scale must be a factor in (0, 100], got {window_scale}");
     }
-    // Every frequency's case must be valid too (e.g. its window).
+    let omegas = slosh::sweep::unique_omegas(&asked);
+    if omegas.len() < asked.len() {
+        say!(
+            "# {} repeated frequencies merged: {} to compute",
+            asked.len() - omegas.len(),
+            omegas.len()
+        );
+    }
+    // Every frequency's case must be valid (e.g. its window) and fit the machine, with as many
+    // frequencies at once as there are worker threads.
+    let concurrent = rayon::current_num_threads().min(omegas.len());
     for &omega in &omegas {
-        slosh::sweep::frequency_case(&case, omega, window_scale)
-            .0
+        let (frequency_case, _) = slosh::sweep::frequency_case(&case, omega, window_scale);
+        frequency_case
             .validate()
             .with_context(|| format!("the case at ω = {omega} rad/s"))?;
+        slosh::resources::check(
+            &frequency_case,
+            concurrent,
+            allow_large,
+            &format!("the sweep at ω = {omega} rad/s"),
+        )?;
     }
+    if case.phase_reference() == slosh::motion::Dof::Roll && case.motion.roll_amplitude_deg == 0.0 {
+        bail!("the case has no motion to sweep: motion.roll_amplitude_deg is 0 and no [[motion.harmonic]] component runs at motion.omega");
+    }
+    let reference = match reference {
+        Some(path) => Some(read_reference(path)?),
+        None => None,
+    };
     let folder = slosh::sweep::SweepFolder::open(out, &case)?;
-    if let Some(reference) = reference {
-        let text = std::fs::read_to_string(reference)
-            .with_context(|| format!("reading {}", reference.display()))?;
-        slosh::report::Reference::from_csv(&text)
-            .map_err(anyhow::Error::msg)
-            .with_context(|| format!("in {}", reference.display()))?;
-        std::fs::write(out.join("reference.csv"), text)?;
+    if let Some((text, _)) = &reference {
+        let path = out.join("reference.csv");
+        slosh::io::write_atomically(&path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     // Surface pictures at the sweep frequencies nearest to those asked for.
     let surface: Vec<Real> = surface_omegas
@@ -588,7 +648,7 @@ fn sweep(
         Err(error) => {
             // Draw what finished before reporting the failure: those results are kept.
             if folder.all_results().map(|r| !r.is_empty()).unwrap_or(false) {
-                report(out, None)?;
+                redraw(&folder, &case)?;
             }
             return Err(error.into());
         }
@@ -599,49 +659,60 @@ fn sweep(
         outcome.skipped.len(),
         started.elapsed().as_secs_f64()
     );
-    report(out, None)
+    redraw(&folder, &case)
+}
+
+/// Reads and checks a reference CSV (text and points); a missing file is an error.
+fn read_reference(path: &Path) -> Result<(String, slosh::report::Reference)> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let points = slosh::report::Reference::from_csv(&text)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| format!("in {}", path.display()))?;
+    Ok((text, points))
+}
+
+/// Redraws a locked sweep folder with its stored reference, printing what it wrote.
+fn redraw(folder: &slosh::sweep::SweepFolder, case: &Case) -> Result<()> {
+    let stored = folder.dir().join("reference.csv");
+    let reference = if stored.exists() {
+        read_reference(&stored)?.1
+    } else {
+        slosh::report::Reference::default()
+    };
+    print_redrawn(slosh::report::redraw_sweep(folder, case, &reference)?);
+    Ok(())
+}
+
+fn print_redrawn(redrawn: slosh::report::Redrawn) {
+    for rejected in &redrawn.rejected {
+        eprintln!("warning: {rejected}");
+    }
+    say!("results: {}", redrawn.results_csv.display());
+    for file in redrawn.figures {
+        say!("figure: {}", file.display());
+    }
 }
 
 fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
     let case_path = dir.join("case.toml");
+    if !case_path.exists() {
+        bail!(
+            "{} is not a sweep folder (it has no case.toml)",
+            dir.display()
+        );
+    }
     let case = load_case(Some(&case_path))
-        .with_context(|| format!("{} is not a sweep folder", dir.display()))?;
+        .with_context(|| format!("{} is not a readable sweep folder", dir.display()))?;
     let folder = slosh::sweep::SweepFolder::open(dir, &case)?;
-    let results = folder.write_results_csv()?;
-    if results.is_empty() {
-        bail!("{} holds no finished frequency yet", dir.display());
-    }
-    let reference_path = reference
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| dir.join("reference.csv"));
-    let reference = if reference_path.exists() {
-        let text = std::fs::read_to_string(&reference_path)?;
-        slosh::report::Reference::from_csv(&text)
-            .map_err(anyhow::Error::msg)
-            .with_context(|| format!("in {}", reference_path.display()))?
-    } else {
-        slosh::report::Reference::default()
-    };
-    let figures = dir.join("figures");
-    let mut files = slosh::report::draw_response_figures(&figures, &case, &results, &reference)?;
-    for r in &results {
-        for which in ["theta0", "thetamax"] {
-            let path = folder.surface_path(r.omega, which);
-            if let Ok(text) = std::fs::read_to_string(&path) {
-                let snapshot = slosh::sweep::Snapshot::from_csv(&text)
-                    .with_context(|| format!("reading {}", path.display()))?;
-                let stem = figures.join(format!("surface_omega_{:.4}_{which}", r.omega));
-                files.extend(slosh::report::draw_surface_figure(
-                    &stem, &case, &snapshot, r.omega,
-                )?);
-            }
+    match reference {
+        Some(path) => {
+            let (_, points) = read_reference(path)?;
+            print_redrawn(slosh::report::redraw_sweep(&folder, &case, &points)?);
+            Ok(())
         }
+        None => redraw(&folder, &case),
     }
-    say!("results: {}", dir.join("results.csv").display());
-    for file in files {
-        say!("figure: {}", file.display());
-    }
-    Ok(())
 }
 
 /// Runs each configuration in a child process (so that peak memory is its own) and prints the
@@ -769,7 +840,13 @@ fn bench_sweep(csv: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
-fn validate(only: Option<&str>, list: bool, refine: Real, out: &Path) -> Result<()> {
+fn validate(
+    only: Option<&str>,
+    list: bool,
+    refine: Real,
+    out: &Path,
+    allow_large: bool,
+) -> Result<()> {
     if !(refine.is_finite() && refine > 0.0) {
         bail!("--refine must be a positive number (particles across each length), got {refine}");
     }
@@ -798,6 +875,12 @@ fn validate(only: Option<&str>, list: bool, refine: Real, out: &Path) -> Result<
                 c.name
             )
         })?;
+        slosh::resources::check(
+            &c.case,
+            1,
+            allow_large,
+            &format!("validation case {} at --refine {refine}", c.name),
+        )?;
     }
     let mut report = slosh::validate::Report::new(out)?;
     for c in &cases {

@@ -136,7 +136,7 @@ fn farthest_in_clusters(x: &[Real], y: &[Real], link: Real, min_size: usize) -> 
                 }
             });
         }
-        if size >= min_size && farthest.map_or(true, |f| x[tip] > x[f]) {
+        if size >= min_size && farthest.is_none_or(|f| x[tip] > x[f]) {
             farthest = Some(tip);
         }
     }

@@ -445,3 +445,65 @@ pub fn draw_surface_figure(
         },
     )
 }
+
+/// What `redraw_sweep` drew.
+#[derive(Debug, Clone, Default)]
+pub struct Redrawn {
+    /// `results.csv`.
+    pub results_csv: PathBuf,
+    /// Every figure file written.
+    pub figures: Vec<PathBuf>,
+    /// Result files left out (failed their checks), with the reason.
+    pub rejected: Vec<crate::sweep::Rejected>,
+    /// Results drawn.
+    pub results: usize,
+}
+
+/// Why a sweep folder could not be redrawn.
+#[derive(Debug, thiserror::Error)]
+pub enum RedrawError {
+    /// The folder's results could not be read or written.
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
+    /// A figure failed.
+    #[error(transparent)]
+    Figure(#[from] ReportError),
+    /// A surface snapshot is damaged.
+    #[error("{0}: not a free-surface snapshot written by slosh")]
+    Snapshot(String),
+    /// The folder holds no result that passes its checks.
+    #[error("{0} holds no finished frequency yet")]
+    Empty(String),
+}
+
+/// Rewrites `results.csv` and draws every figure of a sweep folder (the response figures with
+/// `reference` overlaid, and the free-surface pictures of the frequencies that kept snapshots).
+pub fn redraw_sweep(
+    folder: &crate::sweep::SweepFolder,
+    case: &Case,
+    reference: &Reference,
+) -> Result<Redrawn, RedrawError> {
+    let stored = folder.write_results_csv()?;
+    if stored.results.is_empty() {
+        return Err(RedrawError::Empty(folder.dir().display().to_string()));
+    }
+    let figures = folder.dir().join("figures");
+    let mut files = draw_response_figures(&figures, case, &stored.results, reference)?;
+    for r in &stored.results {
+        for which in ["theta0", "thetamax"] {
+            let path = folder.surface_path(r.omega, which);
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                let snapshot = Snapshot::from_csv(&text)
+                    .ok_or_else(|| RedrawError::Snapshot(path.display().to_string()))?;
+                let stem = figures.join(format!("surface_omega_{:.4}_{which}", r.omega));
+                files.extend(draw_surface_figure(&stem, case, &snapshot, r.omega)?);
+            }
+        }
+    }
+    Ok(Redrawn {
+        results_csv: folder.dir().join("results.csv"),
+        figures: files,
+        results: stored.results.len(),
+        rejected: stored.rejected,
+    })
+}

@@ -1,7 +1,7 @@
 //! One forced-roll run of a case: settling, the motion, and the first-harmonic analysis of the
 //! moment, with an observer that receives every step (for output files and progress).
 
-use crate::analysis::{response, whole_period_window, AnalysisError, Response};
+use crate::analysis::{first_harmonic, response, whole_period_window, AnalysisError, Response};
 use crate::case::Case;
 use crate::loads::Loads;
 use crate::motion::Pose;
@@ -234,11 +234,19 @@ pub fn run_settled(
         case.motion.omega,
         case.motion.transient_periods,
     )?;
-    let mut response = response(&times, &references, &moments, case.motion.omega, window)?;
-    if response.angle.amplitude == 0.0 {
-        // No motion to lag behind (e.g. a tabulated motion only): no phase either.
-        response.phase_lag = Real::NAN;
-    }
+    let omega = case.motion.omega;
+    let response = match response(&times, &references, &moments, omega, window) {
+        Ok(response) => response,
+        // No motion at ω to lag behind (e.g. a tabulated motion only): the moment's first
+        // harmonic stands, the phase is not a number (the summary leaves it out).
+        Err(AnalysisError::NoReference { .. }) => Response {
+            moment: first_harmonic(&times, &moments, omega, window)?,
+            angle: first_harmonic(&times, &references, omega, window)?,
+            phase_lag: Real::NAN,
+            window,
+        },
+        Err(error) => return Err(error.into()),
+    };
     Ok(RunResult {
         response,
         phase_reference: case.phase_reference(),

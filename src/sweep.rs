@@ -1,7 +1,8 @@
 //! Frequency sweeps: one independent run per roll frequency, in parallel, each result written
 //! atomically the moment it finishes, so an interrupted sweep resumes where it stopped.
 
-use crate::case::Case;
+use crate::case::{checksum, Case};
+use crate::folders::{holds_run, holds_sweep, write_case_files, FolderError, FolderLock};
 use crate::io::{write_atomically, RunWriter};
 use crate::motion::Dof;
 use crate::run::{run_settled, settle, Observer, RunError, Sample, Silent};
@@ -27,6 +28,38 @@ pub fn evenly_spaced(from: Real, to: Real, count: usize) -> Vec<Real> {
             .map(|k| from + (to - from) * k as Real / (count - 1) as Real)
             .collect(),
     }
+}
+
+/// Most frequencies one sweep accepts: ten thousand runs is beyond any study on one machine
+/// (the paper's sweep is 32), and the bound keeps `--range` from allocating gigabytes.
+pub const MAX_FREQUENCIES: usize = 10_000;
+
+/// Parses `FROM:TO:COUNT` (rad/s, rad/s, a count from 1 to `MAX_FREQUENCIES`).
+pub fn parse_range(text: &str) -> Result<Vec<Real>, String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        return Err(format!("--range must be FROM:TO:COUNT, got `{text}`"));
+    }
+    let number = |name: &str, part: &str| -> Result<Real, String> {
+        match part.trim().parse::<Real>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+            _ => Err(format!(
+                "--range {name} must be a positive number of rad/s, got `{part}`"
+            )),
+        }
+    };
+    let from = number("FROM", parts[0])?;
+    let to = number("TO", parts[1])?;
+    let count: usize = parts[2]
+        .trim()
+        .parse()
+        .map_err(|_| format!("--range COUNT must be a whole number, got `{}`", parts[2]))?;
+    if !(1..=MAX_FREQUENCIES).contains(&count) {
+        return Err(format!(
+            "--range COUNT must be from 1 to {MAX_FREQUENCIES}, got {count}"
+        ));
+    }
+    Ok(evenly_spaced(from, to, count))
 }
 
 /// How long one frequency is simulated, in periods of the roll.
@@ -101,6 +134,67 @@ pub struct FrequencyResult {
     pub wall_seconds: Real,
     /// Fingerprint of the sweep's case (hex), to never mix results of different cases.
     pub case_fingerprint: String,
+    /// The factor on the policy's analysed periods (`--window-scale`).
+    pub window_scale: Real,
+    /// Fingerprint (hex) of this frequency's whole computation: the sweep case at this exact ω
+    /// with its window (and motion table): a stored result is reused only for the same one.
+    pub computation_fingerprint: String,
+    /// Checksum (FNV-1a 64, hex) of the frequency's time series file as written.
+    pub series_checksum: String,
+    /// Checksum (FNV-1a 64, hex) of this result's TOML text written with an empty `checksum`:
+    /// an edited or damaged result file is detected and recomputed.
+    pub checksum: String,
+}
+
+impl FrequencyResult {
+    /// The checksum of the result's other fields (the `checksum` field's value is ignored).
+    fn own_checksum(&self) -> String {
+        let mut unsigned = self.clone();
+        unsigned.checksum = String::new();
+        checksum(
+            toml::to_string(&unsigned)
+                .expect("a result serialises")
+                .as_bytes(),
+        )
+    }
+}
+
+/// The fingerprint (hex) of one frequency's computation: the frequency's case (exact ω, its
+/// window from the policy and `window_scale`, the motion table's contents).
+pub fn computation_fingerprint(case: &Case, omega: Real, window_scale: Real) -> String {
+    format!(
+        "{:016x}",
+        frequency_case(case, omega, window_scale).0.fingerprint()
+    )
+}
+
+/// A stored result that is not used, and why (it is recomputed when its ω is asked for).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rejected {
+    /// The result file.
+    pub path: PathBuf,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Rejected {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: {}; not used (recomputed when its frequency is swept)",
+            self.path.display(),
+            self.reason
+        )
+    }
+}
+
+/// The results found in a sweep folder.
+#[derive(Debug, Clone, Default)]
+pub struct StoredResults {
+    /// The results that passed every check, by increasing ω.
+    pub results: Vec<FrequencyResult>,
+    /// Result files that did not.
+    pub rejected: Vec<Rejected>,
 }
 
 /// Why a sweep stopped.
@@ -137,13 +231,16 @@ pub enum SweepError {
         /// The error.
         error: std::io::Error,
     },
-    /// A stored result could not be read.
-    #[error("{path}: {message}")]
-    Corrupt {
-        /// The file.
-        path: String,
+    /// The folder is locked, or is a run's.
+    #[error(transparent)]
+    Folder(#[from] FolderError),
+    /// A frequency's case is invalid.
+    #[error("the case at ω = {omega} rad/s: {error}")]
+    Case {
+        /// The frequency.
+        omega: Real,
         /// What is wrong.
-        message: String,
+        error: crate::case::CaseError,
     },
 }
 
@@ -152,32 +249,41 @@ fn io_error(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> SweepE
     move |error| SweepError::Io { context, error }
 }
 
-/// A sweep's output folder: `case.toml`, `runs/` (one result and one time series per frequency),
-/// `results.csv` and `figures/`.
-#[derive(Debug, Clone)]
+/// A sweep's output folder: `case.toml` (with its motion table), `runs/` (one result and one
+/// time series per frequency), `results.csv` and `figures/`. Opening it takes the folder's lock,
+/// held until the `SweepFolder` is dropped.
+#[derive(Debug)]
 pub struct SweepFolder {
     dir: PathBuf,
     fingerprint: String,
+    _lock: FolderLock,
 }
 
-/// Name stem of a frequency's files.
+/// Name stem of a frequency's files: ω written exactly (shortest round-trip decimal), so that
+/// two frequencies never share a file.
 fn stem(omega: Real) -> String {
-    format!("omega_{omega:.4}")
+    format!("omega_{omega}")
 }
 
 impl SweepFolder {
-    /// Opens (creating if needed) the folder for `case`, refusing one that holds another case.
+    /// Opens (creating if needed) and locks the folder for `case`, refusing one that another
+    /// process holds, a single run's folder, or one that holds another case.
     pub fn open(dir: &Path, case: &Case) -> Result<Self, SweepError> {
+        let lock = FolderLock::acquire(dir)?;
+        if !holds_sweep(dir) && holds_run(dir) {
+            return Err(FolderError::HoldsRun {
+                folder: dir.display().to_string(),
+            }
+            .into());
+        }
         let fingerprint = format!("{:016x}", case.fingerprint());
         std::fs::create_dir_all(dir.join("runs"))
-            .map_err(io_error(format!("creating {}", dir.display())))?;
+            .map_err(io_error(format!("creating {}", dir.join("runs").display())))?;
         let case_path = dir.join("case.toml");
         if case_path.exists() {
-            let text = std::fs::read_to_string(&case_path)
-                .map_err(io_error(format!("reading {}", case_path.display())))?;
-            let existing = match Case::from_toml(&text) {
+            let existing = match Case::load(&case_path) {
                 Ok(stored) => format!("{:016x}", stored.fingerprint()),
-                Err(_) => "unreadable".to_string(),
+                Err(error) => format!("unreadable: {error}"),
             };
             if existing != fingerprint {
                 return Err(SweepError::OtherCase {
@@ -187,12 +293,12 @@ impl SweepFolder {
                 });
             }
         } else {
-            write_atomically(&case_path, case.to_toml().as_bytes())
-                .map_err(io_error(format!("writing {}", case_path.display())))?;
+            write_case_files(dir, case)?;
         }
         Ok(Self {
             dir: dir.to_path_buf(),
             fingerprint,
+            _lock: lock,
         })
     }
 
@@ -220,44 +326,105 @@ impl SweepFolder {
             .join(format!("{}_surface_{which}.csv", stem(omega)))
     }
 
-    /// The finished result of ω, if any (of this case).
-    pub fn finished(&self, omega: Real) -> Result<Option<FrequencyResult>, SweepError> {
+    /// Reads and checks the result file at `path`: it must parse, carry its own checksum, be
+    /// of this folder's case, sit under its own ω's name, and its time series must exist with
+    /// the checksum it was written with.
+    fn check(&self, path: &Path) -> Result<FrequencyResult, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("unreadable ({e})"))?;
+        let result: FrequencyResult = toml::from_str(&text).map_err(|e| {
+            let message = e.message().replace('\n', "; ");
+            format!("not a result of this slosh version ({message})")
+        })?;
+        if result.checksum != result.own_checksum() {
+            return Err("its checksum does not match its contents (edited or damaged)".into());
+        }
+        if result.case_fingerprint != self.fingerprint {
+            return Err(format!(
+                "it belongs to another case (fingerprint {})",
+                result.case_fingerprint
+            ));
+        }
+        if self.result_path(result.omega) != path {
+            return Err(format!(
+                "it holds ω = {} rad/s, whose file name is {}",
+                result.omega,
+                self.result_path(result.omega).display()
+            ));
+        }
+        let series = self.series_path(result.omega);
+        let bytes = std::fs::read(&series)
+            .map_err(|e| format!("its time series {} is missing ({e})", series.display()))?;
+        if checksum(&bytes) != result.series_checksum {
+            return Err(format!(
+                "its time series {} does not match the checksum it was written with",
+                series.display()
+            ));
+        }
+        Ok(result)
+    }
+
+    /// The stored result of ω if it passes every check and comes from the same computation
+    /// (`computation` is `computation_fingerprint`); otherwise why not, when a file is there.
+    fn reusable(
+        &self,
+        omega: Real,
+        computation: &str,
+    ) -> Result<Option<FrequencyResult>, Rejected> {
         let path = self.result_path(omega);
         if !path.exists() {
             return Ok(None);
         }
-        let text = std::fs::read_to_string(&path)
-            .map_err(io_error(format!("reading {}", path.display())))?;
-        let result: FrequencyResult = toml::from_str(&text).map_err(|e| SweepError::Corrupt {
-            path: path.display().to_string(),
-            message: e.to_string(),
+        let result = self.check(&path).map_err(|reason| Rejected {
+            path: path.clone(),
+            reason,
         })?;
-        Ok((result.case_fingerprint == self.fingerprint).then_some(result))
+        if result.omega.to_bits() != omega.to_bits() {
+            return Err(Rejected {
+                path,
+                reason: format!("it holds ω = {} rad/s, not {omega}", result.omega),
+            });
+        }
+        if result.computation_fingerprint != computation {
+            return Err(Rejected {
+                path,
+                reason: format!(
+                    "it was computed with another window (--window-scale {}) or motion table",
+                    result.window_scale
+                ),
+            });
+        }
+        Ok(Some(result))
     }
 
-    /// Every finished result in the folder, by increasing ω.
-    pub fn all_results(&self) -> Result<Vec<FrequencyResult>, SweepError> {
+    /// Every result file in `runs/` (files named `omega_*.toml`; anything else is ignored),
+    /// checked: those that pass by increasing ω, and those that do not with the reason.
+    pub fn stored_results(&self) -> Result<StoredResults, SweepError> {
         let runs = self.dir.join("runs");
-        let mut results = Vec::new();
+        let mut stored = StoredResults::default();
         let entries =
             std::fs::read_dir(&runs).map_err(io_error(format!("reading {}", runs.display())))?;
         for entry in entries {
             let path = entry.map_err(io_error("listing runs"))?.path();
-            if path.extension().is_some_and(|e| e == "toml") {
-                let text = std::fs::read_to_string(&path)
-                    .map_err(io_error(format!("reading {}", path.display())))?;
-                let result: FrequencyResult =
-                    toml::from_str(&text).map_err(|e| SweepError::Corrupt {
-                        path: path.display().to_string(),
-                        message: e.to_string(),
-                    })?;
-                if result.case_fingerprint == self.fingerprint {
-                    results.push(result);
-                }
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            if !(name.starts_with("omega_") && name.ends_with(".toml")) {
+                continue;
+            }
+            match self.check(&path) {
+                Ok(result) => stored.results.push(result),
+                Err(reason) => stored.rejected.push(Rejected { path, reason }),
             }
         }
-        results.sort_by(|a, b| a.omega.total_cmp(&b.omega));
-        Ok(results)
+        stored.results.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+        stored.rejected.sort_by(|a, b| a.path.cmp(&b.path));
+        Ok(stored)
+    }
+
+    /// Every result in the folder that passes its checks, by increasing ω.
+    pub fn all_results(&self) -> Result<Vec<FrequencyResult>, SweepError> {
+        Ok(self.stored_results()?.results)
     }
 
     fn write_result(&self, result: &FrequencyResult) -> Result<(), SweepError> {
@@ -267,12 +434,13 @@ impl SweepFolder {
             .map_err(io_error(format!("writing {}", path.display())))
     }
 
-    /// Writes `results.csv` from every finished result.
-    pub fn write_results_csv(&self) -> Result<Vec<FrequencyResult>, SweepError> {
-        let results = self.all_results()?;
+    /// Writes `results.csv` from every result that passes its checks; returns them and the
+    /// result files that were left out.
+    pub fn write_results_csv(&self) -> Result<StoredResults, SweepError> {
+        let stored = self.stored_results()?;
         let mut text = String::from(RESULTS_HEADER);
         text.push('\n');
-        for r in &results {
+        for r in &stored.results {
             text.push_str(&format!(
                 "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{:.2}\n",
                 r.omega,
@@ -290,7 +458,7 @@ impl SweepFolder {
         let path = self.dir.join("results.csv");
         write_atomically(&path, text.as_bytes())
             .map_err(io_error(format!("writing {}", path.display())))?;
-        Ok(results)
+        Ok(stored)
     }
 }
 
@@ -305,6 +473,8 @@ pub trait SweepObserver: Sync {
     fn progress(&self, _omega: Real, _time: Real, _end: Real) {}
     /// A frequency finished (or was found finished).
     fn finished(&self, _result: &FrequencyResult, _computed: bool) {}
+    /// A stored result was not used (it is recomputed).
+    fn rejected(&self, _rejected: &Rejected) {}
 }
 
 /// Ignores a sweep's progress.
@@ -320,6 +490,21 @@ pub struct SweepOutcome {
     pub skipped: Vec<Real>,
     /// Every result of the folder after the sweep, by increasing ω.
     pub results: Vec<FrequencyResult>,
+    /// Frequencies given more than once, computed once.
+    pub merged_duplicates: usize,
+    /// Result files in the folder that were left out of `results.csv`.
+    pub rejected: Vec<Rejected>,
+}
+
+/// The frequencies of `omegas` in their order, each once (compared exactly).
+pub fn unique_omegas(omegas: &[Real]) -> Vec<Real> {
+    let mut unique: Vec<Real> = Vec::with_capacity(omegas.len());
+    for &omega in omegas {
+        if !unique.iter().any(|u| u.to_bits() == omega.to_bits()) {
+            unique.push(omega);
+        }
+    }
+    unique
 }
 
 /// The case of one frequency of a sweep: the sweep case with ω and the policy's window (also
@@ -485,14 +670,28 @@ pub fn run_sweep(
     observer: &dyn SweepObserver,
 ) -> Result<SweepOutcome, SweepError> {
     let mut outcome = SweepOutcome::default();
+    let asked = omegas.len();
+    let omegas = unique_omegas(omegas);
+    outcome.merged_duplicates = asked - omegas.len();
+    for &omega in &omegas {
+        frequency_case(case, omega, window_scale)
+            .0
+            .validate()
+            .map_err(|error| SweepError::Case { omega, error })?;
+    }
     let mut pending = Vec::new();
-    for &omega in omegas {
-        match folder.finished(omega)? {
-            Some(result) if !force => {
+    for &omega in &omegas {
+        let computation = computation_fingerprint(case, omega, window_scale);
+        match folder.reusable(omega, &computation) {
+            Ok(Some(result)) if !force => {
                 observer.finished(&result, false);
                 outcome.skipped.push(omega);
             }
-            _ => pending.push(omega),
+            Ok(_) => pending.push(omega),
+            Err(rejected) => {
+                observer.rejected(&rejected);
+                pending.push(omega);
+            }
         }
     }
     if !pending.is_empty() {
@@ -534,7 +733,9 @@ pub fn run_sweep(
             });
         }
     }
-    outcome.results = folder.write_results_csv()?;
+    let stored = folder.write_results_csv()?;
+    outcome.results = stored.results;
+    outcome.rejected = stored.rejected;
     Ok(outcome)
 }
 
@@ -553,10 +754,9 @@ fn run_one(
     let end = run_case.motion.periods * run_case.period();
     observer.started(omega, end);
     let series_path = folder.series_path(omega);
-    let partial = series_path.with_extension("csv.partial");
-    let dir = partial.parent().expect("runs folder").to_path_buf();
-    let writer = RunWriter::create_named(&dir, &partial, run_case.tank.width, 0.0, None)
-        .map_err(io_error(format!("writing {}", partial.display())))?;
+    let dir = folder.dir.join("runs");
+    let writer = RunWriter::create_named(&dir, &series_path, run_case.tank.width, 0.0, None)
+        .map_err(io_error("starting the time series"))?;
     let mut frequency_observer = FrequencyObserver {
         writer,
         capture: capture_surface.then(|| SurfaceCapture::new(run_case.phase_reference())),
@@ -570,9 +770,9 @@ fn run_one(
     frequency_observer
         .writer
         .finish()
-        .map_err(io_error(format!("writing {}", partial.display())))?;
-    std::fs::rename(&partial, &series_path)
-        .map_err(io_error(format!("writing {}", series_path.display())))?;
+        .map_err(io_error("finishing the time series"))?;
+    let series = std::fs::read(&series_path)
+        .map_err(io_error(format!("reading {}", series_path.display())))?;
     if let Some(capture) = frequency_observer.capture {
         for (which, snapshot) in [("theta0", capture.at_zero), ("thetamax", capture.at_max)] {
             if let Some(snapshot) = snapshot {
@@ -596,6 +796,14 @@ fn run_one(
         steps: run.steps,
         wall_seconds,
         case_fingerprint: folder.fingerprint.clone(),
+        window_scale,
+        computation_fingerprint: computation_fingerprint(case, omega, window_scale),
+        series_checksum: checksum(&series),
+        checksum: String::new(),
+    };
+    let result = FrequencyResult {
+        checksum: result.own_checksum(),
+        ..result
     };
     folder.write_result(&result)?;
     Ok(result)

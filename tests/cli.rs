@@ -166,7 +166,9 @@ fn blow_up_stops_with_a_clear_error_and_keeps_the_series() {
     let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
     assert!(series.starts_with("t_s,"));
     let summary = std::fs::read_to_string(out_dir.join("summary.toml")).unwrap();
-    assert!(summary.contains("run failed"));
+    let parsed: toml::Value = toml::from_str(&summary).expect("summary.toml is valid TOML");
+    assert_eq!(parsed["status"].as_str(), Some("failed"), "{summary}");
+    assert!(parsed["error"].as_str().unwrap().contains("at t = "), "{summary}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -217,8 +219,9 @@ fn thread_counts_are_checked() {
     // A list is the bench's (thread counts to time); every other command takes one count.
     for (args, expected) in [
         (&["run", "--threads", "1,2"][..], "one count"),
-        (&["run", "--threads", "0"][..], "at least 1"),
-        (&["bench", "--threads", "1,0"][..], "at least 1"),
+        (&["run", "--threads", "0"][..], "from 1 to"),
+        (&["run", "--threads", "100000"][..], "from 1 to"),
+        (&["bench", "--threads", "1,0"][..], "from 1 to"),
         (&["bench", "--sweep", "--threads", "1,2"][..], "one count"),
         (
             &["bench", "--sweep", "--particles", "300"][..],

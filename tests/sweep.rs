@@ -109,6 +109,7 @@ fn an_interrupted_sweep_resumes_with_the_same_results() {
     assert_eq!(forced.computed, vec![10.0]);
     let mut other = case.clone();
     other.liquid.depth = 0.025;
+    drop(folder); // releases the folder's lock
     match SweepFolder::open(&resumed_dir, &other) {
         Err(e @ SweepError::OtherCase { .. }) => {
             assert!(e.to_string().contains(&resumed_dir.display().to_string()))
