@@ -168,7 +168,10 @@ fn blow_up_stops_with_a_clear_error_and_keeps_the_series() {
     let summary = std::fs::read_to_string(out_dir.join("summary.toml")).unwrap();
     let parsed: toml::Value = toml::from_str(&summary).expect("summary.toml is valid TOML");
     assert_eq!(parsed["status"].as_str(), Some("failed"), "{summary}");
-    assert!(parsed["error"].as_str().unwrap().contains("at t = "), "{summary}");
+    assert!(
+        parsed["error"].as_str().unwrap().contains("at t = "),
+        "{summary}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

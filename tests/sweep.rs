@@ -14,14 +14,7 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// A small tank (B = 0.2 m, ω_1 = 8.2 rad/s) for the bookkeeping tests: 240 particles.
-fn small_case() -> Case {
-    let mut case = common::coarse_case();
-    case.tank.breadth = 0.2;
-    case.run.settling_time = 0.3;
-    case.validate().unwrap();
-    case
-}
+use common::small_case;
 
 #[test]
 fn response_peaks_at_resonance_and_lags_more_above_it() {

@@ -15,6 +15,15 @@ pub fn coarse_case() -> Case {
     case
 }
 
+/// A small tank (B = 0.2 m, ω_1 = 8.2 rad/s) for the bookkeeping tests: 240 particles.
+pub fn small_case() -> Case {
+    let mut case = coarse_case();
+    case.tank.breadth = 0.2;
+    case.run.settling_time = 0.3;
+    case.validate().unwrap();
+    case
+}
+
 /// Runs the `slosh` binary with `args` (no backtraces in its messages).
 pub fn slosh(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_slosh"))
