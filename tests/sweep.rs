@@ -3,7 +3,6 @@
 
 mod common;
 
-use slosh::case::Case;
 use slosh::sweep::{run_sweep, QuietSweep, SweepError, SweepFolder};
 use slosh::Real;
 use std::path::PathBuf;
