@@ -59,7 +59,13 @@ pub fn parse_range(text: &str) -> Result<Vec<Real>, String> {
             "--range COUNT must be from 1 to {MAX_FREQUENCIES}, got {count}"
         ));
     }
-    Ok(evenly_spaced(from, to, count))
+    let omegas = evenly_spaced(from, to, count);
+    match omegas.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+        Some(bad) => Err(format!(
+            "--range {text} gives the frequency {bad}, not a positive number of rad/s"
+        )),
+        None => Ok(omegas),
+    }
 }
 
 /// How long one frequency is simulated, in periods of the roll.
