@@ -460,14 +460,22 @@ fn analyze(
         .with_context(|| format!("in {}", path.display()))?;
     let first = signal.times[0];
     let last = signal.times[signal.times.len() - 1];
-    let window = whole_period_window(first, last, omega, transient_periods)?;
+    let window = whole_period_window(first, last, omega, transient_periods)
+        .with_context(|| format!("analysing {} at --omega {omega}", path.display()))?;
     let r = response(
         &signal.times,
         &signal.angles,
         &signal.moments,
         omega,
         window,
-    )?;
+    )
+    .with_context(|| {
+        format!(
+            "analysing {} at --omega {omega} against its {} column",
+            path.display(),
+            reference.name()
+        )
+    })?;
     say!("omega_rad_per_s = {omega}");
     say!("analysis_start_s = {:.6}", window.start);
     say!("analysis_end_s = {:.6}", window.end);
