@@ -801,6 +801,33 @@ impl Case {
     }
 }
 
+/// The prescribed motion is read from a case here, so that `motion` (below the case) never
+/// imports it.
+impl crate::motion::TankMotion {
+    /// The motion of a case's `[motion]` section.
+    pub fn of_case(case: &Case) -> Self {
+        let mut motion = Self::roll(
+            case.motion.heel_deg.to_radians(),
+            case.roll_amplitude(),
+            case.motion.omega,
+            case.motion.ramp_periods * case.period(),
+        );
+        for h in &case.motion.harmonic {
+            motion.components.push(crate::motion::HarmonicComponent {
+                dof: h.dof,
+                amplitude: match h.dof {
+                    Dof::Roll => h.amplitude.to_radians(),
+                    Dof::Sway | Dof::Heave => h.amplitude,
+                },
+                omega: h.omega,
+                phase: h.phase_deg.to_radians(),
+            });
+        }
+        motion.table = case.motion_table.clone();
+        motion
+    }
+}
+
 /// Gauge or probe names become CSV column names: each must be non-empty, unique in its list,
 /// and made of letters, digits, `_`, `-` and `.` only (a comma or quote would break the CSV).
 fn validate_names<'a>(

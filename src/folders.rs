@@ -219,3 +219,105 @@ fn vtk_outputs(vtk: &Path) -> Result<Vec<PathBuf>, FolderError> {
     }
     Ok(files)
 }
+
+/// What `run_in_folder` did.
+#[derive(Debug)]
+pub struct RunOutcome {
+    /// The summary (also in `summary.toml` when `saved` is `Ok`).
+    pub summary: RunSummary,
+    /// Outputs of an earlier run that were removed first.
+    pub removed: Vec<PathBuf>,
+    /// Where the summary went, or why the outputs could not all be saved: the computation is
+    /// done either way, and the caller prints the summary.
+    pub saved: Result<PathBuf, FolderError>,
+}
+
+/// Why `run_in_folder` stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunFolderError {
+    /// The folder cannot be used, or an output could not be started (nothing was computed).
+    #[error(transparent)]
+    Folder(#[from] FolderError),
+    /// The run failed; `summary.toml` says so and the time series up to the failure is kept.
+    #[error("{error}\n(the time series up to the failure is in {series})")]
+    Run {
+        /// What failed.
+        error: crate::run::RunError,
+        /// The time series.
+        series: String,
+    },
+}
+
+/// Progress of a run in a folder: called after every step with the time reached, the start
+/// (the settling's, negative) and the end (s).
+pub type Progress<'a> = &'a mut dyn FnMut(crate::Real, crate::Real, crate::Real);
+
+/// The `slosh run` command on a validated case: locks and clears `dir`, writes the case, runs
+/// it with the time series (and VTK frames every `vtk_every` s, gauges when the case has them),
+/// and saves `summary.toml`.
+pub fn run_in_folder(
+    case: &Case,
+    dir: &Path,
+    vtk_every: Option<crate::Real>,
+    progress: Progress,
+) -> Result<RunOutcome, RunFolderError> {
+    use crate::io::RunWriter;
+    use crate::run::{run_case, Observer, Sample};
+    let (folder, removed) = RunFolder::open(dir)?;
+    folder.write_case(case)?;
+    let writer = RunWriter::create(dir, case.tank.width, case.run.output_interval, vtk_every)
+        .and_then(|writer| writer.with_probes(dir, case))
+        .map_err(FolderError::from)?;
+    struct Writing<'a, 'b> {
+        writer: RunWriter,
+        progress: &'a mut Progress<'b>,
+    }
+    impl Observer for Writing<'_, '_> {
+        fn step(
+            &mut self,
+            sample: &Sample,
+            simulation: &crate::solver::Simulation,
+        ) -> std::io::Result<()> {
+            self.writer.step(sample, simulation)
+        }
+        fn progress(&mut self, time: crate::Real, start: crate::Real, end: crate::Real) {
+            (self.progress)(time, start, end)
+        }
+    }
+    let mut progress = progress;
+    let mut observer = Writing {
+        writer,
+        progress: &mut progress,
+    };
+    let started = std::time::Instant::now();
+    let result = run_case(case, &mut observer);
+    // The time series is kept either way: up to the failure, or whole.
+    let finished_writing = observer.writer.finish();
+    let wall = started.elapsed().as_secs_f64();
+    match result {
+        Ok(result) => {
+            let summary = RunSummary::finished(&result, case.motion.omega, wall);
+            let saved = match finished_writing {
+                Ok(()) => folder.save_summary(&summary),
+                Err(error) => Err(error.into()),
+            };
+            Ok(RunOutcome {
+                summary,
+                removed,
+                saved,
+            })
+        }
+        Err(error) => {
+            folder.save_summary(&RunSummary::failed(
+                &error.to_string(),
+                case.motion.omega,
+                wall,
+            ))?;
+            finished_writing.map_err(FolderError::from)?;
+            Err(RunFolderError::Run {
+                error,
+                series: dir.join("timeseries.csv").display().to_string(),
+            })
+        }
+    }
+}

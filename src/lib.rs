@@ -10,6 +10,7 @@ pub mod analysis;
 pub mod bench;
 pub mod boundary;
 pub mod case;
+pub mod csv;
 pub mod eos;
 pub mod folders;
 pub mod geometry;

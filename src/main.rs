@@ -5,10 +5,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use slosh::analysis::{response, whole_period_window};
 use slosh::case::{Case, DEFAULT_CASE_TOML};
-use slosh::folders::RunFolder;
-use slosh::io::{read_signal, signal_columns, RunSummary, RunWriter};
-use slosh::run::{run_case, Observer, Sample};
-use slosh::solver::Simulation;
+use slosh::io::{read_signal, signal_columns};
 use slosh::Real;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -242,7 +239,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             vtk_every,
         } => run(
             case.as_deref(),
-            Overrides {
+            slosh::run::Overrides {
                 omega,
                 periods,
                 transient_periods,
@@ -330,56 +327,15 @@ fn load_case(path: Option<&Path>) -> Result<Case> {
     }
 }
 
-/// Writes the case file, the time series and the summary, with a progress bar.
-struct CliObserver {
-    writer: RunWriter,
-    bar: ProgressBar,
-}
-
-impl Observer for CliObserver {
-    fn step(&mut self, sample: &Sample, simulation: &Simulation) -> std::io::Result<()> {
-        self.writer.step(sample, simulation)
-    }
-
-    fn progress(&mut self, time: Real, start: Real, end: Real) {
-        let fraction = (time - start) / (end - start);
-        self.bar.set_position((fraction * 1000.0) as u64);
-        let phase = if time < 0.0 { "settling" } else { "rolling" };
-        self.bar
-            .set_message(format!("{phase} t = {time:.3} s of {end:.2} s"));
-    }
-}
-
-/// Command-line values that replace the case's.
-struct Overrides {
-    omega: Option<Real>,
-    periods: Option<Real>,
-    transient_periods: Option<Real>,
-}
-
 fn run(
     case_path: Option<&Path>,
-    overrides: Overrides,
+    overrides: slosh::run::Overrides,
     out: &Path,
     vtk_every: Option<Real>,
     allow_large: bool,
 ) -> Result<()> {
-    let mut case = load_case(case_path)?;
-    if let Some(omega) = overrides.omega {
-        case.motion.omega = omega;
-    }
-    if let Some(periods) = overrides.periods {
-        case.motion.periods = periods;
-        // Keep the transient inside a shortened run unless it was given too.
-        if overrides.transient_periods.is_none() && case.motion.transient_periods > periods - 1.0 {
-            case.motion.transient_periods = (periods - 1.0).max(0.0);
-            case.motion.ramp_periods = case.motion.ramp_periods.min(case.motion.transient_periods);
-        }
-    }
-    if let Some(transient) = overrides.transient_periods {
-        case.motion.transient_periods = transient;
-    }
-    case.validate()
+    let case = overrides
+        .apply(&load_case(case_path)?)
         .context("after the command-line overrides")?;
     if let Some(every) = vtk_every {
         if !(every.is_finite() && every > 0.0) {
@@ -387,58 +343,39 @@ fn run(
         }
     }
     slosh::resources::check(&case, 1, allow_large, "this run")?;
-    let (folder, removed) = RunFolder::open(out)?;
-    if !removed.is_empty() {
-        say!(
-            "# {} held an earlier run: its outputs were removed ({})",
-            out.display(),
-            removed
-                .iter()
-                .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    folder.write_case(&case)?;
-    let writer = RunWriter::create(out, case.tank.width, case.run.output_interval, vtk_every)?
-        .with_probes(out, &case)?;
     let bar = ProgressBar::new(1000);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise}, eta {eta}]")
             .expect("valid template"),
     );
-    let mut observer = CliObserver { writer, bar };
-    let started = Instant::now();
-    let result = run_case(&case, &mut observer);
-    observer.bar.finish_and_clear();
-    // The time series is kept either way: up to the failure, or whole.
-    let finished_writing = observer.writer.finish();
-    let wall = started.elapsed().as_secs_f64();
-    let result = match result {
-        Ok(result) => result,
-        Err(error) => {
-            let summary = RunSummary::failed(&error.to_string(), case.motion.omega, wall);
-            folder.save_summary(&summary)?;
-            finished_writing?;
-            bail!(
-                "{error}\n(the time series up to the failure is in {})",
-                out.join("timeseries.csv").display()
-            );
-        }
+    let mut progress = |time: Real, start: Real, end: Real| {
+        bar.set_position(((time - start) / (end - start) * 1000.0) as u64);
+        let phase = if time < 0.0 { "settling" } else { "rolling" };
+        bar.set_message(format!("{phase} t = {time:.3} s of {end:.2} s"));
     };
-    let summary = RunSummary::finished(&result, case.motion.omega, wall);
-    let saved = match finished_writing {
-        Ok(()) => folder.save_summary(&summary).map_err(anyhow::Error::from),
-        Err(error) => Err(error.into()),
-    };
-    say_raw!("{}", summary.to_toml());
-    match saved {
+    let outcome = slosh::folders::run_in_folder(&case, out, vtk_every, &mut progress);
+    bar.finish_and_clear();
+    let outcome = outcome?;
+    if !outcome.removed.is_empty() {
+        let names: Vec<_> = outcome
+            .removed
+            .iter()
+            .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect();
+        eprintln!(
+            "note: {} held an earlier run; its outputs were replaced ({})",
+            out.display(),
+            names.join(", ")
+        );
+    }
+    say_raw!("{}", outcome.summary.to_toml());
+    match outcome.saved {
         Ok(_) => {
             say!("# outputs in {}", out.display());
             Ok(())
         }
         // The computation is done: its summary is above, whatever could not be saved.
-        Err(error) => Err(error.context(
+        Err(error) => Err(anyhow::Error::from(error).context(
             "the run finished, but its outputs could not all be saved: the summary is printed above",
         )),
     }
@@ -580,44 +517,20 @@ fn sweep(
         (None, Some(range)) => slosh::sweep::parse_range(range).map_err(anyhow::Error::msg)?,
         (None, None) => slosh::sweep::paper_omegas(),
     };
-    if asked.len() > slosh::sweep::MAX_FREQUENCIES {
-        bail!(
-            "a sweep takes at most {} frequencies, got {}",
-            slosh::sweep::MAX_FREQUENCIES,
-            asked.len()
-        );
-    }
-    if let Some(bad) = asked.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
-        bail!("every frequency must be a positive number of rad/s, got {bad}");
-    }
-    if !(window_scale.is_finite() && window_scale > 0.0 && window_scale <= 100.0) {
-        bail!("--window-scale must be a factor in (0, 100], got {window_scale}");
-    }
-    let omegas = slosh::sweep::unique_omegas(&asked);
-    if omegas.len() < asked.len() {
+    let plan = slosh::sweep::plan(
+        &case,
+        &asked,
+        window_scale,
+        surface_omegas,
+        rayon::current_num_threads(),
+        allow_large,
+    )?;
+    if plan.merged_duplicates > 0 {
         say!(
             "# {} repeated frequencies merged: {} to compute",
-            asked.len() - omegas.len(),
-            omegas.len()
+            plan.merged_duplicates,
+            plan.omegas.len()
         );
-    }
-    // Every frequency's case must be valid (e.g. its window) and fit the machine, with as many
-    // frequencies at once as there are worker threads.
-    let concurrent = rayon::current_num_threads().min(omegas.len());
-    for &omega in &omegas {
-        let (frequency_case, _) = slosh::sweep::frequency_case(&case, omega, window_scale);
-        frequency_case
-            .validate()
-            .with_context(|| format!("the case at ω = {omega} rad/s"))?;
-        slosh::resources::check(
-            &frequency_case,
-            concurrent,
-            allow_large,
-            &format!("the sweep at ω = {omega} rad/s"),
-        )?;
-    }
-    if case.phase_reference() == slosh::motion::Dof::Roll && case.motion.roll_amplitude_deg == 0.0 {
-        bail!("the case has no motion to sweep: motion.roll_amplitude_deg is 0 and no [[motion.harmonic]] component runs at motion.omega");
     }
     let reference = match reference {
         Some(path) => Some(read_reference(path)?),
@@ -629,25 +542,15 @@ fn sweep(
         slosh::io::write_atomically(&path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
     }
-    // Surface pictures at the sweep frequencies nearest to those asked for.
-    let surface: Vec<Real> = surface_omegas
-        .iter()
-        .filter_map(|target| {
-            omegas
-                .iter()
-                .cloned()
-                .min_by(|a, b| (a - target).abs().total_cmp(&(b - target).abs()))
-        })
-        .collect();
-    let bars = SweepBars::new(omegas.len());
+    let bars = SweepBars::new(plan.omegas.len());
     let started = Instant::now();
     let outcome = slosh::sweep::run_sweep(
         &case,
-        &omegas,
+        &plan.omegas,
         window_scale,
         &folder,
         force,
-        &surface,
+        &plan.surface_omegas,
         &bars,
     );
     bars.overall.finish_and_clear();

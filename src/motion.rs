@@ -178,7 +178,7 @@ pub struct MotionTable {
 impl MotionTable {
     /// Parses a CSV of `t_s,x_m,y_m,angle_deg` (header line and `#` comments allowed).
     pub fn from_csv(text: &str) -> Result<Self, String> {
-        let rows = crate::io::read_number_rows(text, &[0, 1, 2, 3], "t_s, x_m, y_m, angle_deg")?;
+        let rows = crate::csv::read_number_rows(text, &[0, 1, 2, 3], "t_s, x_m, y_m, angle_deg")?;
         let mut table = MotionTable::default();
         for (k, row) in rows.iter().enumerate() {
             if let Some(&last) = table.times.last() {
@@ -250,29 +250,6 @@ impl TankMotion {
             ramp_duration,
             table: None,
         }
-    }
-
-    /// The motion of a case's `[motion]` section.
-    pub fn of_case(case: &crate::case::Case) -> Self {
-        let mut motion = Self::roll(
-            case.motion.heel_deg.to_radians(),
-            case.roll_amplitude(),
-            case.motion.omega,
-            case.motion.ramp_periods * case.period(),
-        );
-        for h in &case.motion.harmonic {
-            motion.components.push(HarmonicComponent {
-                dof: h.dof,
-                amplitude: match h.dof {
-                    Dof::Roll => h.amplitude.to_radians(),
-                    Dof::Sway | Dof::Heave => h.amplitude,
-                },
-                omega: h.omega,
-                phase: h.phase_deg.to_radians(),
-            });
-        }
-        motion.table = case.motion_table.clone();
-        motion
     }
 
     /// Ramp factor s(t) and its derivative.

@@ -53,6 +53,42 @@ pub enum RunError {
     Io(#[from] std::io::Error),
 }
 
+/// Command-line values that replace a case's (`slosh run --omega --periods --transient-periods`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Overrides {
+    /// Roll frequency ω (rad/s).
+    pub omega: Option<Real>,
+    /// Periods simulated.
+    pub periods: Option<Real>,
+    /// Leading periods left out of the analysis.
+    pub transient_periods: Option<Real>,
+}
+
+impl Overrides {
+    /// The case with the overrides applied, validated. A shorter run keeps its transient inside
+    /// it (at most periods − 1, the ramp no longer than the transient) unless the transient is
+    /// given too.
+    pub fn apply(&self, case: &Case) -> Result<Case, crate::case::CaseError> {
+        let mut case = case.clone();
+        if let Some(omega) = self.omega {
+            case = case.with_omega(omega);
+        }
+        if let Some(periods) = self.periods {
+            case.motion.periods = periods;
+            if self.transient_periods.is_none() && case.motion.transient_periods > periods - 1.0 {
+                case.motion.transient_periods = (periods - 1.0).max(0.0);
+                case.motion.ramp_periods =
+                    case.motion.ramp_periods.min(case.motion.transient_periods);
+            }
+        }
+        if let Some(transient) = self.transient_periods {
+            case.motion.transient_periods = transient;
+        }
+        case.validate()?;
+        Ok(case)
+    }
+}
+
 /// Outcome of a run: the first-harmonic response and how the run went.
 #[derive(Debug, Clone)]
 pub struct RunResult {

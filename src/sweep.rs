@@ -240,6 +240,12 @@ pub enum SweepError {
     /// The folder is locked, or is a run's.
     #[error(transparent)]
     Folder(#[from] FolderError),
+    /// The sweep was refused before it started.
+    #[error("{0}")]
+    Plan(String),
+    /// A frequency does not fit the machine.
+    #[error(transparent)]
+    Resources(#[from] crate::resources::ResourceError),
     /// A frequency's case is invalid.
     #[error("the case at ω = {omega} rad/s: {error}")]
     Case {
@@ -502,6 +508,76 @@ pub struct SweepOutcome {
     pub rejected: Vec<Rejected>,
 }
 
+/// A sweep checked before anything is computed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPlan {
+    /// The frequencies to sweep, each once, in the order given.
+    pub omegas: Vec<Real>,
+    /// Frequencies given more than once.
+    pub merged_duplicates: usize,
+    /// The sweep frequencies nearest to the surface pictures asked for.
+    pub surface_omegas: Vec<Real>,
+}
+
+/// Checks a sweep before it runs: at most `MAX_FREQUENCIES` positive frequencies, merged when
+/// repeated; a window scale in (0, 100]; a case with motion at ω; every frequency's case valid
+/// and, with `concurrent` frequencies at once, within the machine's memory (and the soft limit
+/// unless `allow_large`). Picks the frequencies nearest to `surface_targets` for the pictures.
+pub fn plan(
+    case: &Case,
+    asked: &[Real],
+    window_scale: Real,
+    surface_targets: &[Real],
+    concurrent: usize,
+    allow_large: bool,
+) -> Result<SweepPlan, SweepError> {
+    let refuse = |message: String| Err(SweepError::Plan(message));
+    if asked.len() > MAX_FREQUENCIES {
+        return refuse(format!(
+            "a sweep takes at most {MAX_FREQUENCIES} frequencies, got {}",
+            asked.len()
+        ));
+    }
+    if let Some(bad) = asked.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+        return refuse(format!(
+            "every frequency must be a positive number of rad/s, got {bad}"
+        ));
+    }
+    if !(window_scale.is_finite() && window_scale > 0.0 && window_scale <= 100.0) {
+        return refuse(format!(
+            "--window-scale must be a factor in (0, 100], got {window_scale}"
+        ));
+    }
+    if case.motion.roll_amplitude_deg == 0.0 && case.reference_component().is_none() {
+        return refuse("the case has no motion to sweep: motion.roll_amplitude_deg is 0 and no [[motion.harmonic]] component runs at motion.omega".into());
+    }
+    let omegas = unique_omegas(asked);
+    let concurrent = concurrent.clamp(1, omegas.len().max(1));
+    for &omega in &omegas {
+        let frequency_case = validated_frequency_case(case, omega, window_scale)?;
+        crate::resources::check(
+            &frequency_case,
+            concurrent,
+            allow_large,
+            &format!("the sweep at ω = {omega} rad/s"),
+        )?;
+    }
+    let surface_omegas = surface_targets
+        .iter()
+        .filter_map(|target| {
+            omegas
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - target).abs().total_cmp(&(b - target).abs()))
+        })
+        .collect();
+    Ok(SweepPlan {
+        merged_duplicates: asked.len() - omegas.len(),
+        omegas,
+        surface_omegas,
+    })
+}
+
 /// The frequencies of `omegas` in their order, each once (compared exactly).
 pub fn unique_omegas(omegas: &[Real]) -> Vec<Real> {
     let mut unique: Vec<Real> = Vec::with_capacity(omegas.len());
@@ -522,6 +598,19 @@ pub fn frequency_case(case: &Case, omega: Real, window_scale: Real) -> (Case, Mo
     c.motion.transient_periods = window.transient_periods;
     c.motion.periods = window.periods();
     (c, window)
+}
+
+/// `frequency_case`, validated (its window, its ω).
+fn validated_frequency_case(
+    case: &Case,
+    omega: Real,
+    window_scale: Real,
+) -> Result<Case, SweepError> {
+    let (frequency_case, _) = frequency_case(case, omega, window_scale);
+    frequency_case
+        .validate()
+        .map_err(|error| SweepError::Case { omega, error })?;
+    Ok(frequency_case)
 }
 
 /// First-harmonic amplitude (N·m) of the tank moment if the liquid stayed at rest relative to
@@ -680,10 +769,7 @@ pub fn run_sweep(
     let omegas = unique_omegas(omegas);
     outcome.merged_duplicates = asked - omegas.len();
     for &omega in &omegas {
-        frequency_case(case, omega, window_scale)
-            .0
-            .validate()
-            .map_err(|error| SweepError::Case { omega, error })?;
+        validated_frequency_case(case, omega, window_scale)?;
     }
     let mut pending = Vec::new();
     for &omega in &omegas {
