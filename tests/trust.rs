@@ -33,6 +33,11 @@ fn stderr(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+/// `slosh run CASE --omega 16 --out OUT`: a run of `small_case` takes about a second.
+fn run_at_16(case: &str, out: &str) -> std::process::Output {
+    slosh(&["run", case, "--omega", "16", "--out", out])
+}
+
 /// Keeps every rejected result a sweep reports.
 #[derive(Default)]
 struct Rejections(Mutex<Vec<Rejected>>);
@@ -247,14 +252,7 @@ fn item_4_a_motion_table_case_survives_its_own_folder() {
     );
     // A run's own case.toml can be run again from its folder.
     let run_dir = dir.join("run");
-    let run = slosh(&[
-        "run",
-        path.to_str().unwrap(),
-        "--omega",
-        "16",
-        "--out",
-        run_dir.to_str().unwrap(),
-    ]);
+    let run = run_at_16(path.to_str().unwrap(), run_dir.to_str().unwrap());
     assert!(run.status.success(), "{}", stderr(&run));
     let rerun = slosh(&[
         "run",
@@ -281,7 +279,7 @@ fn item_5_a_run_replaces_an_earlier_run_and_an_interrupted_one_looks_unfinished(
     std::fs::write(out.join("vtk/fluid_00000.vtu"), "<old/>").unwrap();
     std::fs::write(out.join("my_notes.txt"), "kept").unwrap();
     let (path_arg, out_arg) = (path.to_str().unwrap(), out.to_str().unwrap());
-    let run = slosh(&["run", path_arg, "--omega", "16", "--out", out_arg]);
+    let run = run_at_16(path_arg, out_arg);
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(!text(&out.join("summary.toml")).contains("stale"));
     assert!(!out.join("gauges.csv").exists() && !out.join("vtk/fluid_00000.vtu").exists());
@@ -337,14 +335,7 @@ fn item_7_a_summary_that_cannot_be_saved_is_printed_and_its_file_named() {
     // The summary is written through summary.toml.tmp: a folder there makes the write fail
     // after the whole computation (root ignores permissions, so a read-only file would not).
     std::fs::create_dir_all(out.join("summary.toml.tmp/blocked")).unwrap();
-    let run = slosh(&[
-        "run",
-        path.to_str().unwrap(),
-        "--omega",
-        "16",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let run = run_at_16(path.to_str().unwrap(), out.to_str().unwrap());
     assert!(!run.status.success());
     assert!(stderr(&run).contains("summary.toml"), "{}", stderr(&run));
     let printed = String::from_utf8_lossy(&run.stdout);
@@ -359,14 +350,7 @@ fn item_8_summary_is_valid_toml_without_a_roll() {
     case.motion.roll_amplitude_deg = 0.0;
     let path = case_file(&dir, &case);
     let out = dir.join("out");
-    let run = slosh(&[
-        "run",
-        path.to_str().unwrap(),
-        "--omega",
-        "16",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let run = run_at_16(path.to_str().unwrap(), out.to_str().unwrap());
     assert!(run.status.success(), "{}", stderr(&run));
     let summary: toml::Value = toml::from_str(&text(&out.join("summary.toml"))).unwrap();
     assert!(summary.get("phase_lag_deg").is_none(), "{summary}");
@@ -462,14 +446,7 @@ fn item_9_meaningless_numbers_are_refused() {
     );
     // `--reference heave` on a roll run's time series: the axis never heaves.
     let out_dir = dir.join("roll");
-    let run = slosh(&[
-        "run",
-        path.to_str().unwrap(),
-        "--omega",
-        "16",
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
+    let run = run_at_16(path.to_str().unwrap(), out_dir.to_str().unwrap());
     assert!(run.status.success(), "{}", stderr(&run));
     let series = out_dir.join("timeseries.csv");
     let out = analyze(
