@@ -25,6 +25,7 @@ pub mod report;
 pub mod resources;
 pub mod run;
 pub mod solver;
+pub mod study;
 pub mod sweep;
 pub mod validate;
 pub mod viscosity;

@@ -107,6 +107,18 @@ enum Command {
         #[arg(long, default_value_t = 1.0)]
         window_scale: Real,
     },
+    /// A design study: a base case and axes of overrides (depth × amplitude × frequency ...),
+    /// each point a stored, resumable run; study.csv in long form and its figures.
+    Study {
+        /// Study file (TOML): `case`, `[axes]` (a full grid) or `[[points]]`, `window_scale`.
+        study: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "slosh-study")]
+        out: PathBuf,
+        /// Recompute points that are already finished.
+        #[arg(long)]
+        force: bool,
+    },
     /// Redraw every figure of a sweep folder from its results, without recomputing.
     Report {
         /// The sweep's output folder.
@@ -269,6 +281,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             allow_large,
         ),
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
+        Command::Study { study, out, force } => study_command(&study, &out, force, allow_large),
         Command::Bench {
             sweep: true, csv, ..
         } => bench_sweep(csv.as_deref()),
@@ -571,6 +584,76 @@ fn sweep(
         started.elapsed().as_secs_f64()
     );
     redraw(&folder, &case)
+}
+
+/// Progress of a study: one overall bar over its points and a line per finished point.
+struct StudyBars {
+    overall: ProgressBar,
+    label: String,
+}
+
+impl slosh::sweep::SweepObserver for StudyBars {
+    fn rejected(&self, rejected: &slosh::sweep::Rejected) {
+        self.overall.suspend(|| eprintln!("warning: {rejected}"));
+    }
+
+    fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
+        self.overall.inc(1);
+        let how = if computed { "computed" } else { "already done" };
+        self.overall.suspend(|| {
+            say!(
+                "{}, ω = {} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
+                self.label,
+                result.omega,
+                result.amplitude_nm,
+                result.phase_lag_deg
+            )
+        });
+    }
+}
+
+fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Result<()> {
+    let study = slosh::study::Study::load(path).with_context(|| format!("in {}", path.display()))?;
+    let concurrent = rayon::current_num_threads();
+    for group in &study.groups {
+        slosh::sweep::plan(
+            &group.case,
+            &group.omegas,
+            study.file.window_scale,
+            &[],
+            concurrent,
+            allow_large,
+        )?;
+    }
+    let folder = slosh::study::StudyFolder::open(out, &study)?;
+    let overall = ProgressBar::new(study.points() as u64);
+    overall.set_style(
+        ProgressStyle::with_template("study {bar:40} {pos}/{len} points [{elapsed_precise}, eta {eta}]")
+            .expect("valid template"),
+    );
+    let bars: Vec<StudyBars> = study
+        .groups
+        .iter()
+        .map(|g| StudyBars {
+            overall: overall.clone(),
+            label: g.label(),
+        })
+        .collect();
+    let started = Instant::now();
+    let outcome = slosh::study::run_study(&study, &folder, force, &|k| &bars[k]);
+    overall.finish_and_clear();
+    let outcome = outcome?;
+    say!(
+        "{} points computed, {} already done, in {:.1} s",
+        outcome.computed(),
+        outcome.skipped(),
+        started.elapsed().as_secs_f64()
+    );
+    say!("results: {}", out.join("study.csv").display());
+    for file in slosh::study::draw_study_figures(&folder, &study, &outcome.rows)? {
+        say!("figure: {}", file.display());
+    }
+    Ok(())
 }
 
 /// Reads and checks a reference CSV (text and points); a missing file is an error.

@@ -507,3 +507,179 @@ pub fn redraw_sweep(
         rejected: stored.rejected,
     })
 }
+
+/// Several labelled curves of y against x on one chart (a study's groups), as `stem`.png/.svg.
+pub fn draw_curves(
+    stem: &Path,
+    title: &str,
+    labels: (&str, &str),
+    curves: &[(String, Vec<(Real, Real)>)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    both_formats(
+        stem,
+        SIZE,
+        &Curves {
+            title,
+            labels,
+            curves,
+        },
+    )
+}
+
+struct Curves<'a> {
+    title: &'a str,
+    labels: (&'a str, &'a str),
+    curves: &'a [(String, Vec<(Real, Real)>)],
+}
+
+/// A distinct colour for curve k (a fixed palette, then hues).
+fn curve_colour(k: usize) -> RGBColor {
+    const PALETTE: [(u8, u8, u8); 8] = [
+        (31, 119, 180),
+        (214, 39, 40),
+        (44, 160, 44),
+        (255, 127, 14),
+        (148, 103, 189),
+        (140, 86, 75),
+        (227, 119, 194),
+        (23, 190, 207),
+    ];
+    let (r, g, b) = PALETTE[k % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+impl Figure for Curves<'_> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(|e| e.to_string())?;
+        let all = self.curves.iter().flat_map(|(_, c)| c.iter());
+        let (x0, x1) = range_of(all.clone().map(|p| p.0));
+        let (y0, y1) = range_of(all.map(|p| p.1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(self.title, (FONT, 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(self.labels.0)
+            .y_desc(self.labels.1)
+            .label_style((FONT, 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (k, (label, points)) in self.curves.iter().enumerate() {
+            let colour = curve_colour(k);
+            chart
+                .draw_series(LineSeries::new(points.iter().cloned(), colour.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label.as_str())
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
+            chart
+                .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
+                .map_err(|e| e.to_string())?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}
+
+/// A map of `value` over (x, y) as coloured cells (blue low to red high) with the scale in the
+/// title, as `stem`.png/.svg. Cells span halfway to their neighbours.
+pub fn draw_map(
+    stem: &Path,
+    title: &str,
+    labels: (&str, &str),
+    cells: &[(Real, Real, Real)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let (low, high) = cells.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), c| {
+        (l.min(c.2), h.max(c.2))
+    });
+    let title = format!("{title}: blue {low:.3} to red {high:.3}");
+    both_formats(
+        stem,
+        SIZE,
+        &Map {
+            title: &title,
+            labels,
+            cells,
+            range: (low, high),
+        },
+    )
+}
+
+struct Map<'a> {
+    title: &'a str,
+    labels: (&'a str, &'a str),
+    cells: &'a [(Real, Real, Real)],
+    range: (Real, Real),
+}
+
+/// The half-widths of cells centred on the sorted distinct `values`.
+fn cell_edges(values: &mut Vec<Real>) -> Vec<(Real, Real)> {
+    values.sort_by(|a, b| a.total_cmp(b));
+    values.dedup();
+    let n = values.len();
+    (0..n)
+        .map(|k| {
+            let left = if k > 0 { values[k] - values[k - 1] } else if n > 1 { values[1] - values[0] } else { 1.0 };
+            let right = if k + 1 < n { values[k + 1] - values[k] } else { left };
+            (values[k] - 0.5 * left, values[k] + 0.5 * right)
+        })
+        .collect()
+}
+
+impl Figure for Map<'_> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut xs: Vec<Real> = self.cells.iter().map(|c| c.0).collect();
+        let mut ys: Vec<Real> = self.cells.iter().map(|c| c.1).collect();
+        let x_edges = cell_edges(&mut xs);
+        let y_edges = cell_edges(&mut ys);
+        let (x0, x1) = (x_edges[0].0, x_edges[x_edges.len() - 1].1);
+        let (y0, y1) = (y_edges[0].0, y_edges[y_edges.len() - 1].1);
+        let mut chart = ChartBuilder::on(area)
+            .caption(self.title, (FONT, 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(self.labels.0)
+            .y_desc(self.labels.1)
+            .label_style((FONT, 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let (low, high) = self.range;
+        let span = (high - low).max(1e-300);
+        let cell = |c: &(Real, Real, Real)| {
+            let kx = xs.iter().position(|x| *x == c.0).expect("x of a cell");
+            let ky = ys.iter().position(|y| *y == c.1).expect("y of a cell");
+            let f = ((c.2 - low) / span).clamp(0.0, 1.0);
+            let colour = RGBColor((255.0 * f) as u8, 60, (255.0 * (1.0 - f)) as u8);
+            Rectangle::new(
+                [(x_edges[kx].0, y_edges[ky].0), (x_edges[kx].1, y_edges[ky].1)],
+                colour.filled(),
+            )
+        };
+        chart
+            .draw_series(self.cells.iter().map(cell))
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}

@@ -453,25 +453,31 @@ impl SweepFolder {
         let mut text = String::from(RESULTS_HEADER);
         text.push('\n');
         for r in &stored.results {
-            text.push_str(&format!(
-                "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{:.2}\n",
-                r.omega,
-                r.omega_ratio,
-                r.amplitude_nm,
-                r.phase_lag_deg,
-                r.in_phase_nm,
-                r.counteracting_nm,
-                r.quasi_static_amplitude_nm,
-                r.periods_analysed,
-                r.steps,
-                r.wall_seconds
-            ));
+            text.push_str(&results_row(r));
+            text.push('\n');
         }
         let path = self.dir.join("results.csv");
         write_atomically(&path, text.as_bytes())
             .map_err(io_error(format!("writing {}", path.display())))?;
         Ok(stored)
     }
+}
+
+/// One row of `results.csv` (without its line end), in `RESULTS_HEADER`'s columns.
+pub fn results_row(r: &FrequencyResult) -> String {
+    format!(
+        "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{:.2}",
+        r.omega,
+        r.omega_ratio,
+        r.amplitude_nm,
+        r.phase_lag_deg,
+        r.in_phase_nm,
+        r.counteracting_nm,
+        r.quasi_static_amplitude_nm,
+        r.periods_analysed,
+        r.steps,
+        r.wall_seconds
+    )
 }
 
 /// Header of `results.csv`; units in the names.
@@ -754,7 +760,8 @@ impl Observer for FrequencyObserver<'_> {
 }
 
 /// Runs every frequency of `omegas` not yet finished in `folder` (all with `force`), in
-/// parallel; free-surface snapshots are kept for the frequencies in `surface_omegas`.
+/// parallel; free-surface snapshots are kept for the frequencies in `surface_omegas`. The
+/// one-job case of `run_jobs`, which a study runs with one job per point of its other axes.
 pub fn run_sweep(
     case: &Case,
     omegas: &[Real],
@@ -764,71 +771,146 @@ pub fn run_sweep(
     surface_omegas: &[Real],
     observer: &dyn SweepObserver,
 ) -> Result<SweepOutcome, SweepError> {
-    let mut outcome = SweepOutcome::default();
-    let asked = omegas.len();
-    let omegas = unique_omegas(omegas);
-    outcome.merged_duplicates = asked - omegas.len();
+    let job = SweepJob {
+        case,
+        folder,
+        omegas: omegas.to_vec(),
+        surface_omegas: surface_omegas.to_vec(),
+        observer,
+    };
+    let mut outcomes = run_jobs(&[job], window_scale, force)?;
+    Ok(outcomes.remove(0))
+}
+
+/// One sweep of a batch: a case, its folder, its frequencies, and who watches it.
+pub struct SweepJob<'a> {
+    /// The case (its ω is replaced by each frequency's).
+    pub case: &'a Case,
+    /// Where its results go.
+    pub folder: &'a SweepFolder,
+    /// Its frequencies (repeats are merged).
+    pub omegas: Vec<Real>,
+    /// The frequencies that keep free-surface snapshots.
+    pub surface_omegas: Vec<Real>,
+    /// Progress and results.
+    pub observer: &'a dyn SweepObserver,
+}
+
+/// The estimated cost of one frequency (particles × time steps), to start the longest first:
+/// runs differ several-fold in cost, and a long one started last would leave the others idle.
+pub fn frequency_cost(case: &Case, omega: Real, window_scale: Real) -> Real {
+    let e = crate::resources::estimate(&frequency_case(case, omega, window_scale).0);
+    (e.fluid_particles + e.boundary_particles) * e.steps
+}
+
+/// The frequencies of `job` still to compute (all with `force`); reports the finished ones to
+/// its observer and fills `outcome`'s merged and skipped counts.
+fn pending_frequencies(
+    job: &SweepJob,
+    window_scale: Real,
+    force: bool,
+    outcome: &mut SweepOutcome,
+) -> Result<Vec<Real>, SweepError> {
+    let omegas = unique_omegas(&job.omegas);
+    outcome.merged_duplicates = job.omegas.len() - omegas.len();
     for &omega in &omegas {
-        validated_frequency_case(case, omega, window_scale)?;
+        validated_frequency_case(job.case, omega, window_scale)?;
     }
     let mut pending = Vec::new();
     for &omega in &omegas {
-        let computation = computation_fingerprint(case, omega, window_scale);
-        match folder.reusable(omega, &computation) {
+        let computation = computation_fingerprint(job.case, omega, window_scale);
+        match job.folder.reusable(omega, &computation) {
             Ok(Some(result)) if !force => {
-                observer.finished(&result, false);
+                job.observer.finished(&result, false);
                 outcome.skipped.push(omega);
             }
             Ok(_) => pending.push(omega),
             Err(rejected) => {
-                observer.rejected(&rejected);
+                job.observer.rejected(&rejected);
                 pending.push(omega);
             }
         }
     }
-    if !pending.is_empty() {
-        // The settled state does not depend on ω: settle once, start every frequency from it.
-        let mut settled = Simulation::new(case);
-        settle(&mut settled, 0.0, &mut Silent).map_err(|e| SweepError::Run {
-            omega: pending[0],
-            error: e.into(),
-        })?;
-        let failures = Mutex::new(Vec::new());
-        let computed = Mutex::new(Vec::new());
-        pending.par_iter().with_max_len(1).for_each(|&omega| {
-            let result = run_one(
-                case,
-                omega,
-                window_scale,
-                folder,
-                &settled,
-                surface_omegas.iter().any(|s| (s - omega).abs() < 1e-9),
-                observer,
-            );
-            match result {
-                Ok(result) => {
-                    observer.finished(&result, true);
-                    computed.lock().expect("not poisoned").push(omega);
-                }
-                Err(error) => failures.lock().expect("not poisoned").push(error),
-            }
-        });
-        outcome.computed = computed.into_inner().expect("not poisoned");
-        outcome.computed.sort_by(|a, b| a.total_cmp(b));
-        let mut failures = failures.into_inner().expect("not poisoned");
-        if !failures.is_empty() {
-            folder.write_results_csv()?;
-            return Err(if failures.len() == 1 {
-                failures.remove(0)
-            } else {
-                SweepError::Several(failures)
-            });
+    Ok(pending)
+}
+
+/// The settled state of a case at t = 0 (it does not depend on ω: every frequency of a job
+/// starts from it).
+pub fn settled_state(case: &Case) -> Result<Simulation, RunError> {
+    let mut settled = Simulation::new(case);
+    settle(&mut settled, 0.0, &mut Silent)?;
+    Ok(settled)
+}
+
+/// Computes one frequency of `job` from its settled state and stores the result in its folder.
+pub fn compute_frequency(
+    job: &SweepJob,
+    omega: Real,
+    window_scale: Real,
+    settled: &Simulation,
+) -> Result<FrequencyResult, SweepError> {
+    let capture = job.surface_omegas.iter().any(|s| (s - omega).abs() < 1e-9);
+    let result = run_one(
+        job.case,
+        omega,
+        window_scale,
+        job.folder,
+        settled,
+        capture,
+        job.observer,
+    )?;
+    job.observer.finished(&result, true);
+    Ok(result)
+}
+
+/// Runs several sweeps as one batch: each job settles once, then every pending frequency of
+/// every job runs in parallel, the longest first. Results go to each job's folder; a failure
+/// of one frequency keeps the others.
+pub fn run_jobs(
+    jobs: &[SweepJob],
+    window_scale: Real,
+    force: bool,
+) -> Result<Vec<SweepOutcome>, SweepError> {
+    let mut outcomes: Vec<SweepOutcome> = jobs.iter().map(|_| SweepOutcome::default()).collect();
+    let mut pending: Vec<(usize, Real)> = Vec::new();
+    for (k, job) in jobs.iter().enumerate() {
+        let omegas = pending_frequencies(job, window_scale, force, &mut outcomes[k])?;
+        pending.extend(omegas.into_iter().map(|omega| (k, omega)));
+    }
+    let mut settled: Vec<Option<Simulation>> = jobs.iter().map(|_| None).collect();
+    for &(k, omega) in &pending {
+        if settled[k].is_none() {
+            let state = settled_state(jobs[k].case)
+                .map_err(|error| SweepError::Run { omega, error })?;
+            settled[k] = Some(state);
         }
     }
-    let stored = folder.write_results_csv()?;
-    outcome.results = stored.results;
-    outcome.rejected = stored.rejected;
-    Ok(outcome)
+    let cost = |&(k, omega): &(usize, Real)| frequency_cost(jobs[k].case, omega, window_scale);
+    pending.sort_by(|a, b| cost(b).total_cmp(&cost(a)));
+    let failures = Mutex::new(Vec::new());
+    let computed = Mutex::new(Vec::new());
+    pending.par_iter().with_max_len(1).for_each(|&(k, omega)| {
+        let state = settled[k].as_ref().expect("settled above");
+        match compute_frequency(&jobs[k], omega, window_scale, state) {
+            Ok(_) => computed.lock().expect("not poisoned").push((k, omega)),
+            Err(error) => failures.lock().expect("not poisoned").push(error),
+        }
+    });
+    for (k, omega) in computed.into_inner().expect("not poisoned") {
+        outcomes[k].computed.push(omega);
+    }
+    let mut failures = failures.into_inner().expect("not poisoned");
+    for (job, outcome) in jobs.iter().zip(&mut outcomes) {
+        outcome.computed.sort_by(|a, b| a.total_cmp(b));
+        let stored = job.folder.write_results_csv()?;
+        outcome.results = stored.results;
+        outcome.rejected = stored.rejected;
+    }
+    match failures.len() {
+        0 => Ok(outcomes),
+        1 => Err(failures.remove(0)),
+        _ => Err(SweepError::Several(failures)),
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
