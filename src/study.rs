@@ -112,6 +112,9 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
 /// (dotted case field, value) pairs.
 pub type Overrides = Vec<(String, toml::Value)>;
 
+/// (ω, axis value, counteracting moment) cells of one map.
+type MapCells = Vec<(Real, Real, Real)>;
+
 /// One sweep of a study: the overrides of the axes other than ω, its case and frequencies.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Group {
@@ -609,7 +612,7 @@ pub fn draw_study_figures(
         .or(study.axis_names.first());
     if let Some(axis) = map_axis {
         // The groups split by their other overrides: one map each.
-        let mut maps: Vec<(Overrides, Vec<(Real, Real, Real)>)> = Vec::new();
+        let mut maps: Vec<(Overrides, MapCells)> = Vec::new();
         for row in rows {
             let group = &study.groups[row.group];
             let Some(y) = group
