@@ -613,7 +613,8 @@ impl slosh::sweep::SweepObserver for StudyBars {
 }
 
 fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Result<()> {
-    let study = slosh::study::Study::load(path).with_context(|| format!("in {}", path.display()))?;
+    let study =
+        slosh::study::Study::load(path).with_context(|| format!("in {}", path.display()))?;
     let concurrent = rayon::current_num_threads();
     for group in &study.groups {
         slosh::sweep::plan(
@@ -628,8 +629,10 @@ fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Res
     let folder = slosh::study::StudyFolder::open(out, &study)?;
     let overall = ProgressBar::new(study.points() as u64);
     overall.set_style(
-        ProgressStyle::with_template("study {bar:40} {pos}/{len} points [{elapsed_precise}, eta {eta}]")
-            .expect("valid template"),
+        ProgressStyle::with_template(
+            "study {bar:40} {pos}/{len} points [{elapsed_precise}, eta {eta}]",
+        )
+        .expect("valid template"),
     );
     let bars: Vec<StudyBars> = study
         .groups

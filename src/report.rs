@@ -574,10 +574,15 @@ impl Figure for Curves<'_> {
         for (k, (label, points)) in self.curves.iter().enumerate() {
             let colour = curve_colour(k);
             chart
-                .draw_series(LineSeries::new(points.iter().cloned(), colour.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    points.iter().cloned(),
+                    colour.stroke_width(2),
+                ))
                 .map_err(|e| e.to_string())?
                 .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
             chart
                 .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
                 .map_err(|e| e.to_string())?;
@@ -602,9 +607,11 @@ pub fn draw_map(
     labels: (&str, &str),
     cells: &[(Real, Real, Real)],
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let (low, high) = cells.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), c| {
-        (l.min(c.2), h.max(c.2))
-    });
+    let (low, high) = cells
+        .iter()
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), c| {
+            (l.min(c.2), h.max(c.2))
+        });
     let title = format!("{title}: blue {low:.3} to red {high:.3}");
     both_formats(
         stem,
@@ -632,8 +639,18 @@ fn cell_edges(values: &mut Vec<Real>) -> Vec<(Real, Real)> {
     let n = values.len();
     (0..n)
         .map(|k| {
-            let left = if k > 0 { values[k] - values[k - 1] } else if n > 1 { values[1] - values[0] } else { 1.0 };
-            let right = if k + 1 < n { values[k + 1] - values[k] } else { left };
+            let left = if k > 0 {
+                values[k] - values[k - 1]
+            } else if n > 1 {
+                values[1] - values[0]
+            } else {
+                1.0
+            };
+            let right = if k + 1 < n {
+                values[k + 1] - values[k]
+            } else {
+                left
+            };
             (values[k] - 0.5 * left, values[k] + 0.5 * right)
         })
         .collect()
@@ -673,7 +690,10 @@ impl Figure for Map<'_> {
             let f = ((c.2 - low) / span).clamp(0.0, 1.0);
             let colour = RGBColor((255.0 * f) as u8, 60, (255.0 * (1.0 - f)) as u8);
             Rectangle::new(
-                [(x_edges[kx].0, y_edges[ky].0), (x_edges[kx].1, y_edges[ky].1)],
+                [
+                    (x_edges[kx].0, y_edges[ky].0),
+                    (x_edges[kx].1, y_edges[ky].1),
+                ],
                 colour.filled(),
             )
         };

@@ -178,9 +178,7 @@ pub fn with_overrides(base: &Case, overrides: &[(String, toml::Value)]) -> Resul
     let mut value: toml::Value = toml::from_str(&base.to_toml())
         .map_err(|e| CaseError::Parse(format!("the base case as TOML: {e}")))?;
     for (field, new) in overrides {
-        let mut table = value
-            .as_table_mut()
-            .expect("a case serialises to a table");
+        let mut table = value.as_table_mut().expect("a case serialises to a table");
         let parts: Vec<&str> = field.split('.').collect();
         for part in &parts[..parts.len() - 1] {
             table = table
@@ -381,10 +379,7 @@ impl Study {
     /// A stable hash of everything that sets the study's results: the base case's fingerprint,
     /// the window scale, and every group's overrides and frequencies.
     pub fn fingerprint(&self) -> u64 {
-        let mut hash = fnv1a(
-            0xcbf29ce484222325,
-            &self.base.fingerprint().to_le_bytes(),
-        );
+        let mut hash = fnv1a(0xcbf29ce484222325, &self.base.fingerprint().to_le_bytes());
         hash = fnv1a(hash, &self.file.window_scale.to_bits().to_le_bytes());
         for g in &self.groups {
             hash = fnv1a(hash, point_text(&g.overrides).as_bytes());
@@ -479,7 +474,11 @@ pub fn write_study_csv(
     let mut rows = Vec::new();
     for (k, (group, sweep)) in study.groups.iter().zip(groups).enumerate() {
         for result in sweep.all_results()? {
-            if group.omegas.iter().any(|w| w.to_bits() == result.omega.to_bits()) {
+            if group
+                .omegas
+                .iter()
+                .any(|w| w.to_bits() == result.omega.to_bits())
+            {
                 rows.push(StudyRow { group: k, result });
             }
         }
@@ -535,11 +534,11 @@ impl StudyOutcome {
 /// Runs every point of `study` not yet finished in `folder`, in parallel on this machine (the
 /// longest first, as a sweep's frequencies), then writes `study.csv`. `observer(k)` watches
 /// group k.
-pub fn run_study<'a>(
-    study: &'a Study,
+pub fn run_study<'o>(
+    study: &Study,
     folder: &StudyFolder,
     force: bool,
-    observer: &dyn Fn(usize) -> &'a dyn SweepObserver,
+    observer: &dyn Fn(usize) -> &'o dyn SweepObserver,
 ) -> Result<StudyOutcome, StudyError> {
     let groups = folder.open_groups(study)?;
     let jobs: Vec<SweepJob> = study

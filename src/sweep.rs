@@ -880,8 +880,8 @@ pub fn run_jobs(
     let mut settled: Vec<Option<Simulation>> = jobs.iter().map(|_| None).collect();
     for &(k, omega) in &pending {
         if settled[k].is_none() {
-            let state = settled_state(jobs[k].case)
-                .map_err(|error| SweepError::Run { omega, error })?;
+            let state =
+                settled_state(jobs[k].case).map_err(|error| SweepError::Run { omega, error })?;
             settled[k] = Some(state);
         }
     }
