@@ -268,7 +268,8 @@ fn io_error(context: impl Into<String>) -> impl FnOnce(std::io::Error) -> SweepE
 pub struct SweepFolder {
     dir: PathBuf,
     fingerprint: String,
-    _lock: FolderLock,
+    /// The folder's lock (none for a distributed study's ranks other than 0).
+    _lock: Option<FolderLock>,
 }
 
 /// Name stem of a frequency's files: ω written exactly (shortest round-trip decimal), so that
@@ -310,7 +311,31 @@ impl SweepFolder {
         Ok(Self {
             dir: dir.to_path_buf(),
             fingerprint,
-            _lock: lock,
+            _lock: Some(lock),
+        })
+    }
+
+    /// Opens an existing sweep folder of `case` without its lock, for the ranks of a distributed
+    /// study whose rank 0 holds the lock of the study and of each of its sweep folders; refuses a
+    /// folder that holds another case. Results are still written atomically.
+    pub fn open_shared(dir: &Path, case: &Case) -> Result<Self, SweepError> {
+        let fingerprint = format!("{:016x}", case.fingerprint());
+        let case_path = dir.join("case.toml");
+        let existing = match Case::load(&case_path) {
+            Ok(stored) => format!("{:016x}", stored.fingerprint()),
+            Err(error) => format!("unreadable: {error}"),
+        };
+        if existing != fingerprint {
+            return Err(SweepError::OtherCase {
+                folder: dir.display().to_string(),
+                existing,
+                requested: fingerprint,
+            });
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            fingerprint,
+            _lock: None,
         })
     }
 
@@ -863,6 +888,24 @@ pub fn compute_frequency(
     Ok(result)
 }
 
+/// The (job, ω) points of a batch still to compute, the longest first, with each job's outcome
+/// so far (merged and skipped frequencies).
+pub fn pending_points(
+    jobs: &[SweepJob],
+    window_scale: Real,
+    force: bool,
+) -> Result<(Vec<SweepOutcome>, Vec<(usize, Real)>), SweepError> {
+    let mut outcomes: Vec<SweepOutcome> = jobs.iter().map(|_| SweepOutcome::default()).collect();
+    let mut pending: Vec<(usize, Real)> = Vec::new();
+    for (k, job) in jobs.iter().enumerate() {
+        let omegas = pending_frequencies(job, window_scale, force, &mut outcomes[k])?;
+        pending.extend(omegas.into_iter().map(|omega| (k, omega)));
+    }
+    let cost = |&(k, omega): &(usize, Real)| frequency_cost(jobs[k].case, omega, window_scale);
+    pending.sort_by(|a, b| cost(b).total_cmp(&cost(a)));
+    Ok((outcomes, pending))
+}
+
 /// Runs several sweeps as one batch: each job settles once, then every pending frequency of
 /// every job runs in parallel, the longest first. Results go to each job's folder; a failure
 /// of one frequency keeps the others.
@@ -871,12 +914,7 @@ pub fn run_jobs(
     window_scale: Real,
     force: bool,
 ) -> Result<Vec<SweepOutcome>, SweepError> {
-    let mut outcomes: Vec<SweepOutcome> = jobs.iter().map(|_| SweepOutcome::default()).collect();
-    let mut pending: Vec<(usize, Real)> = Vec::new();
-    for (k, job) in jobs.iter().enumerate() {
-        let omegas = pending_frequencies(job, window_scale, force, &mut outcomes[k])?;
-        pending.extend(omegas.into_iter().map(|omega| (k, omega)));
-    }
+    let (mut outcomes, pending) = pending_points(jobs, window_scale, force)?;
     let mut settled: Vec<Option<Simulation>> = jobs.iter().map(|_| None).collect();
     for &(k, omega) in &pending {
         if settled[k].is_none() {
@@ -885,8 +923,6 @@ pub fn run_jobs(
             settled[k] = Some(state);
         }
     }
-    let cost = |&(k, omega): &(usize, Real)| frequency_cost(jobs[k].case, omega, window_scale);
-    pending.sort_by(|a, b| cost(b).total_cmp(&cost(a)));
     let failures = Mutex::new(Vec::new());
     let computed = Mutex::new(Vec::new());
     pending.par_iter().with_max_len(1).for_each(|&(k, omega)| {
