@@ -10,21 +10,19 @@ pub mod analysis;
 pub mod bench;
 pub mod boundary;
 pub mod case;
-pub mod eos;
 pub mod geometry;
 pub mod io;
-pub mod kernel;
-pub mod loads;
 pub mod motion;
-pub mod neighbors;
-pub mod particles;
 pub mod probes;
 pub mod report;
 pub mod run;
 pub mod solver;
+pub mod sph;
 pub mod sweep;
 pub mod validate;
-pub mod viscosity;
+
+// The SPH core under its old paths (`crate::kernel`, …), for the modules that still use them.
+pub use sph::{eos, kernel, loads, neighbors, particles, viscosity};
 
 /// Floating-point type of every physical quantity (moments are small differences of large sums).
 pub type Real = f64;
