@@ -279,3 +279,53 @@ impl NeighborList {
         &self.indices[self.offsets[i]..self.offsets[i + 1]]
     }
 }
+
+/// Whether a neighbour-list rebuild may reorder the particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParticleOrder {
+    /// A rebuild puts the particles in cell order, for memory locality in the pair loops.
+    SortOnRebuild,
+    /// The particles keep their order (per-particle arrays held outside stay aligned).
+    Keep,
+}
+
+/// Positions recorded when a Verlet list was built, to tell when it may have gone stale.
+#[derive(Debug, Clone, Default)]
+pub struct BuildPositions {
+    x: Vec<Real>,
+    y: Vec<Real>,
+}
+
+impl BuildPositions {
+    /// Records the points (x[k], y[k]), reusing the buffers.
+    pub fn record(&mut self, x: &[Real], y: &[Real]) {
+        self.x.clear();
+        self.x.extend_from_slice(x);
+        self.y.clear();
+        self.y.extend_from_slice(y);
+    }
+
+    /// The two largest distances moved by any of the points since they were recorded (largest
+    /// first): no pair can have closed in by more than their sum.
+    pub fn largest_displacements(&self, x: &[Real], y: &[Real]) -> [Real; 2] {
+        use rayon::prelude::*;
+        let (x0, y0) = (&self.x, &self.y);
+        // The two largest squared displacements, merged pairwise (exact, so in any order).
+        let push = |[first, second]: [Real; 2], d: Real| {
+            if d > second {
+                [d.max(first), d.min(first)]
+            } else {
+                [first, second]
+            }
+        };
+        let [first, second] = (0..x.len())
+            .into_par_iter()
+            .with_min_len(super::SERIAL_LOOP)
+            .fold(
+                || [0.0, 0.0],
+                |top, k| push(top, (x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2)),
+            )
+            .reduce(|| [0.0, 0.0], |a, b| push(push(a, b[0]), b[1]));
+        [first.sqrt(), second.sqrt()]
+    }
+}

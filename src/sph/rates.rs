@@ -1,0 +1,52 @@
+//! The constants of the fluid's rate equations and what one evaluation of them gives per fluid
+//! particle.
+
+use super::eos::Tait;
+use super::kernel::{CubicSpline, GradientTable};
+use super::loads::BoundaryReaction;
+use super::viscosity::ArtificialViscosity;
+use crate::Real;
+
+/// Time derivatives and wall reactions of one fluid particle.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ParticleRates {
+    /// Acceleration dv_x/dt (m/s²): momentum with gravity (eqs. 5-7) and the walls' forces.
+    pub ax: Real,
+    /// Acceleration dv_y/dt (m/s²).
+    pub ay: Real,
+    /// Continuity rate dρ/dt (kg/(m³·s)), eq. (4).
+    pub density_rate: Real,
+    /// The walls' force on the particle and its moment, summed by eq. (12) into the loads.
+    pub reaction: BoundaryReaction,
+    /// Smallest normal distance to an interacting wall particle (m), for Δt_3 (section 3.5).
+    pub nearest_wall: Real,
+    /// How many of the particle's listed neighbours are within 2h: the pair cache packs them
+    /// at the front of the particle's list slots.
+    pub pairs_in_range: usize,
+}
+
+/// The constants of the fluid's rate equations: kernel (eqs. 1-3), equation of state (eq. 8)
+/// and artificial viscosity (eqs. 6-7).
+#[derive(Debug, Clone)]
+pub struct FluidPhysics {
+    /// The kernel W.
+    pub kernel: CubicSpline,
+    /// The kernel's (dW/dr)/r tabulated against r², for the pair loop.
+    pub gradients: GradientTable,
+    /// Tait equation of state.
+    pub eos: Tait,
+    /// Monaghan's artificial viscosity.
+    pub viscosity: ArtificialViscosity,
+}
+
+impl FluidPhysics {
+    /// The constants for `kernel`, `eos` and `viscosity`, with the kernel's gradient table.
+    pub fn new(kernel: CubicSpline, eos: Tait, viscosity: ArtificialViscosity) -> Self {
+        Self {
+            kernel,
+            gradients: GradientTable::new(&kernel),
+            eos,
+            viscosity,
+        }
+    }
+}
