@@ -8,7 +8,6 @@
 
 pub mod analysis;
 pub mod bench;
-pub mod boundary;
 pub mod case;
 pub mod geometry;
 pub mod io;
@@ -20,9 +19,26 @@ pub mod solver;
 pub mod sph;
 pub mod sweep;
 pub mod validate;
+pub mod walls;
 
-// The SPH core under its old paths (`crate::kernel`, …), for the modules that still use them.
-pub use sph::{eos, kernel, loads, neighbors, particles, viscosity};
+// Old paths, kept for the modules and tests that still use them: the SPH core at the crate
+// root (`crate::eos`, …), and the kernel and boundary modules as they were before the walls
+// took the boundary particles and their force law.
+pub use sph::{eos, loads, neighbors, particles, viscosity};
+
+/// The cubic spline kernel (`sph::kernel`) with the boundary profile and tangential weight of
+/// eqs. (9)-(11) (`walls::repulsive`), under their old path.
+pub mod kernel {
+    pub use crate::sph::kernel::*;
+    pub use crate::walls::repulsive::{boundary_profile, tangential_weight};
+}
+
+/// The boundary particles (`walls::particles`) and their repulsion law of eqs. (9)-(11)
+/// (`walls::repulsive`), under their old path.
+pub mod boundary {
+    pub use crate::walls::particles::BoundaryParticles;
+    pub use crate::walls::repulsive::RepulsiveForce;
+}
 
 /// Floating-point type of every physical quantity (moments are small differences of large sums).
 pub type Real = f64;

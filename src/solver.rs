@@ -802,8 +802,7 @@ impl Simulation {
         for i in 0..f.len() {
             for &a in self.wall_neighbors.of(i) {
                 let a = a as usize;
-                if let Some((acceleration, _)) = b.repulsion(&self.physics.wall, a, f.x[i], f.y[i])
-                {
+                if let Some((acceleration, _)) = self.physics.wall.repulsion(b, a, f.x[i], f.y[i]) {
                     visit(a, f.mass[i] * acceleration);
                 }
             }
@@ -1289,7 +1288,7 @@ fn particle_forces(
     let mut nearest_wall = Real::INFINITY;
     for &a in wall_neighbors {
         let a = a as usize;
-        let Some((acceleration, normal)) = boundary.repulsion(&physics.wall, a, xi, yi) else {
+        let Some((acceleration, normal)) = physics.wall.repulsion(boundary, a, xi, yi) else {
             continue;
         };
         let (nx, ny) = (boundary.nx[a], boundary.ny[a]);

@@ -1,5 +1,6 @@
-//! Cubic spline kernel (Monaghan 1992, 2005) in 2D, and the repulsive boundary-force profile
-//! of the paper (eqs. 9-11, after Gray 2001).
+//! Cubic spline kernel (Monaghan 1992, 2005) in 2D, eqs. (1)-(3), and its gradient tabulated
+//! for the pair loop. (The boundary profile of eqs. 9-11 lives with the walls that use it,
+//! `walls::repulsive`.)
 
 use crate::Real;
 use std::f64::consts::PI;
@@ -129,33 +130,6 @@ impl GradientTable {
     }
 }
 
-/// Dimensionless profile of the boundary repulsion, eq. (9) without the factor f:
-/// 2/3 for u < 2/3, 2u − 3/2 u² for 2/3 ≤ u ≤ 1, (2 − u)²/2 for 1 < u ≤ 2, 0 beyond.
-/// Distances at or behind the wall (u ≤ 0) get the plateau value, pushing the particle back.
-pub fn boundary_profile(u: Real) -> Real {
-    if u < 2.0 / 3.0 {
-        2.0 / 3.0
-    } else if u <= 1.0 {
-        2.0 * u - 1.5 * u * u
-    } else if u <= 2.0 {
-        let s = 2.0 - u;
-        0.5 * s * s
-    } else {
-        0.0
-    }
-}
-
-/// Tangential weight of eq. (11): P = ½(1 + cos(π r∥/Δp)) for r∥ < Δp, 0 beyond, so that the
-/// weights of equally spaced boundary particles along a straight wall sum to one.
-pub fn tangential_weight(tangential_distance: Real, boundary_spacing: Real) -> Real {
-    let r = tangential_distance.abs();
-    if r < boundary_spacing {
-        0.5 * (1.0 + (PI * r / boundary_spacing).cos())
-    } else {
-        0.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -231,31 +205,6 @@ mod tests {
             );
             let over = kernel.derivative_over_distance(r) * r;
             assert!((over - exact).abs() <= 1e-9 * exact.abs().max(1.0));
-        }
-    }
-
-    #[test]
-    fn boundary_profile_is_continuous() {
-        for u0 in [2.0 / 3.0, 1.0, 2.0] {
-            let eps = 1e-9;
-            let jump = (boundary_profile(u0 + eps) - boundary_profile(u0 - eps)).abs();
-            // A continuous piecewise polynomial with slopes ≤ 2 moves ≤ 4e-9 over 2e-9.
-            assert!(jump < 1e-8, "jump {jump} at u = {u0}");
-        }
-        assert_eq!(boundary_profile(2.5), 0.0);
-        assert_eq!(boundary_profile(-0.1), 2.0 / 3.0);
-    }
-
-    #[test]
-    fn tangential_weights_sum_to_one_along_a_wall() {
-        let spacing = 0.003;
-        for k in 0..50 {
-            let position = k as Real * spacing / 50.0;
-            let sum: Real = (-10..=10)
-                .map(|a| tangential_weight(position - a as Real * spacing, spacing))
-                .sum();
-            // ½(1+cos) of two neighbours adds to 1 exactly up to rounding.
-            assert!((sum - 1.0).abs() < 1e-12, "sum {sum} at {position}");
         }
     }
 }

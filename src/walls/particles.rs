@@ -1,8 +1,7 @@
-//! Repulsive boundary particles on the tank walls and the force they exert on fluid particles,
-//! eqs. (9)-(11) (Monaghan & Kos 1999; Gray 2001), in the conventions' reading.
+//! The wall particles' geometry, shared by every wall model: fixed tank-frame positions and
+//! normals, moved rigidly with the tank.
 
 use crate::geometry::TankShape;
-use crate::kernel::{boundary_profile, tangential_weight};
 use crate::motion::Pose;
 use crate::Real;
 
@@ -80,27 +79,6 @@ impl BoundaryParticles {
         self.tank_x.is_empty()
     }
 
-    /// The repulsion of boundary particle `a` on a fluid particle at the earth point (x, y):
-    /// the acceleration along a's normal n (m/s²) and the normal distance r⊥ (m), or `None`
-    /// beyond the force's reach (|r⊥| ≥ 2h or r∥ ≥ Δp). eqs. (9)-(11).
-    #[inline]
-    pub fn repulsion(
-        &self,
-        force: &RepulsiveForce,
-        a: usize,
-        x: Real,
-        y: Real,
-    ) -> Option<(Real, Real)> {
-        let (rx, ry) = (x - self.x[a], y - self.y[a]);
-        let (nx, ny) = (self.nx[a], self.ny[a]);
-        let normal = rx * nx + ry * ny;
-        if normal <= -force.range() {
-            return None;
-        }
-        let acceleration = force.acceleration(normal, rx * ny - ry * nx, self.spacing[a]);
-        (acceleration != 0.0).then_some((acceleration, normal))
-    }
-
     /// Moves the particles rigidly to `pose` (earth positions and normals).
     pub fn place(&mut self, pose: &Pose) {
         let rotation = pose.rotation();
@@ -112,57 +90,6 @@ impl BoundaryParticles {
             self.nx[k] = n[0];
             self.ny[k] = n[1];
         }
-    }
-}
-
-/// The repulsion law of eqs. (9)-(11) as an acceleration: a = (f/h) F_b(r⊥/h) P(r∥) n,
-/// f = coefficient·c_s² (conventions: the 1/h follows Monaghan & Kos 1999).
-#[derive(Debug, Clone, Copy)]
-pub struct RepulsiveForce {
-    /// f/h (m/s²).
-    strength_over_h: Real,
-    /// 1/h (1/m).
-    inverse_smoothing_length: Real,
-    /// Range of the normal distance, 2h (m).
-    range: Real,
-}
-
-impl RepulsiveForce {
-    /// Force law for smoothing length `smoothing_length`, sound speed `sound_speed` and
-    /// coefficient `coefficient` (the paper's 0.01).
-    pub fn new(smoothing_length: Real, sound_speed: Real, coefficient: Real) -> Self {
-        let f = coefficient * sound_speed * sound_speed;
-        Self {
-            strength_over_h: f / smoothing_length,
-            inverse_smoothing_length: 1.0 / smoothing_length,
-            range: 2.0 * smoothing_length,
-        }
-    }
-
-    /// Normal range 2h (m): no force beyond it.
-    pub fn range(&self) -> Real {
-        self.range
-    }
-
-    /// Magnitude of the acceleration (m/s²) along n for normal distance `normal_distance` and
-    /// tangential distance `tangential_distance` to a boundary particle of spacing `spacing`.
-    #[inline]
-    pub fn acceleration(
-        &self,
-        normal_distance: Real,
-        tangential_distance: Real,
-        spacing: Real,
-    ) -> Real {
-        if normal_distance >= self.range {
-            return 0.0;
-        }
-        let weight = tangential_weight(tangential_distance, spacing);
-        if weight == 0.0 {
-            return 0.0;
-        }
-        self.strength_over_h
-            * boundary_profile(normal_distance * self.inverse_smoothing_length)
-            * weight
     }
 }
 
@@ -220,29 +147,6 @@ mod tests {
                 (b.ny[k] - (sin * tx + cos * ty)).abs() < 1e-12,
                 "particle {k}"
             );
-        }
-    }
-
-    #[test]
-    fn a_particle_sliding_along_a_wall_feels_a_constant_force() {
-        let tank = TankShape {
-            breadth: 1.0,
-            height: 0.5,
-            bottom_above_axis: 0.0,
-        };
-        let b = BoundaryParticles::for_tank(&tank, 0.01, false);
-        let force = RepulsiveForce::new(0.013, 25.0, 0.01);
-        let total = |x: Real| -> Real {
-            (0..b.len())
-                .filter(|&k| b.tank_ny[k] == 1.0)
-                .map(|k| force.acceleration(0.01, x - b.tank_x[k], b.spacing[k]))
-                .sum()
-        };
-        let reference = total(0.0);
-        for k in 0..100 {
-            let x = -0.3 + k as Real * 0.00537;
-            // P sums to one along the wall, so the sum is f/h·F_b(u) up to rounding.
-            assert!((total(x) - reference).abs() < 1e-9 * reference);
         }
     }
 }

@@ -1,0 +1,206 @@
+//! The tank walls, behind one trait: a wall model owns its particles, sets them up from the
+//! tank, moves them with it, adds its part to the fluid's rates, and reports the reactions
+//! from which the loads (eq. 12) and the wall probes are computed.
+//!
+//! The one model today is the paper's repulsive boundary particles (eqs. 9-11,
+//! `repulsive::RepulsiveWalls`). A model whose wall particles take part in the continuity and
+//! momentum sums with their own pressure (e.g. the dummy particles of Adami et al. 2012) plugs
+//! in through the same trait: `place` gives it the tank's motion (for the wall acceleration),
+//! `prepare_forces` the fluid pressures to extrapolate, `add_density_rate` and `add_forces` its
+//! terms, and it becomes one more variant of `Walls`.
+
+pub mod pairs;
+pub mod particles;
+pub mod repulsive;
+
+use crate::geometry::TankShape;
+use crate::motion::{Pose, TankMotion};
+use crate::sph::kernel::CubicSpline;
+use crate::sph::particles::FluidParticles;
+use crate::sph::rates::{FluidPhysics, ParticleRates};
+use crate::Real;
+use particles::BoundaryParticles;
+use repulsive::RepulsiveWalls;
+
+/// What a wall model is set up from: the tank, where its particles go, and the resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallSetup {
+    /// The tank as drawn: wall probes read points on its walls.
+    pub tank: TankShape,
+    /// The rectangle the wall particles line (the tank, or the tank grown by an offset).
+    pub wall_rectangle: TankShape,
+    /// No top wall.
+    pub open_top: bool,
+    /// Largest spacing of the wall particles along a wall (m).
+    pub wall_spacing: Real,
+    /// Initial fluid particle spacing dp (m).
+    pub particle_spacing: Real,
+    /// Smoothing length h (m).
+    pub smoothing_length: Real,
+    /// The kernel's support radius 2h (m).
+    pub support_radius: Real,
+    /// Numerical sound speed c_s (m/s).
+    pub sound_speed: Real,
+    /// Verlet skin of the fluid–wall lists (m).
+    pub skin: Real,
+}
+
+/// The tank at one instant, what the walls move with.
+#[derive(Debug, Clone, Copy)]
+pub struct TankInstant<'a> {
+    /// The tank's pose.
+    pub pose: Pose,
+    /// The prescribed motion the pose comes from, for a model that needs more of it than the
+    /// pose (the wall acceleration in the pressure extrapolation of Adami et al. 2012).
+    pub motion: &'a TankMotion,
+    /// The time of the instant (s).
+    pub time: Real,
+}
+
+/// The fluid as the force pass sees it, handed to a wall model for its part of a particle's
+/// rates.
+#[derive(Debug, Clone, Copy)]
+pub struct FluidSide<'a> {
+    /// The particles, their pressures already from their densities (eq. 8).
+    pub particles: &'a FluidParticles,
+    /// The velocities of the viscosity term (the particles' own or an integrator's prediction).
+    pub velocities: [&'a [Real]; 2],
+    /// P/ρ² of every particle, the pressure term of eq. (5).
+    pub pressure_term: &'a [Real],
+    /// The kernel, equation of state and viscosity.
+    pub physics: &'a FluidPhysics,
+}
+
+/// A model of the tank walls. The pair passes call `add_density_rate` and `add_forces` once per
+/// fluid particle, generically (no dynamic dispatch in the loops).
+pub trait WallModel: Sync {
+    /// The wall particles (tank-frame and current earth-frame positions and normals).
+    fn particles(&self) -> &BoundaryParticles;
+
+    /// Moves the walls rigidly with the tank to `tank`.
+    fn place(&mut self, tank: &TankInstant<'_>);
+
+    /// Rebuilds the fluid–wall pairs at the current positions.
+    fn rebuild_pairs(&mut self, fluid: &FluidParticles);
+
+    /// Rebuilds the fluid–wall pairs only if one may have come into range since they were built.
+    fn refresh_pairs(&mut self, fluid: &FluidParticles);
+
+    /// Called by the force pass once the fluid pressures are known, before `add_forces`: a
+    /// model whose wall particles carry a pressure extrapolates it here. Nothing by default.
+    fn prepare_forces(&mut self, _fluid: &FluidSide<'_>) {}
+
+    /// Adds the walls' part of fluid particle i's continuity rate (eq. 4) to `density_rate`.
+    /// Nothing by default: walls that only repel take no part in the sums.
+    #[inline]
+    fn add_density_rate(&self, _i: usize, _fluid: &FluidParticles, _density_rate: &mut Real) {}
+
+    /// Adds the walls' accelerations on fluid particle i to `rates.ax`, `rates.ay` (the fluid's
+    /// part already there) and sets `rates.reaction` (the walls' force on the particle and its
+    /// moment, for eq. 12) and `rates.nearest_wall` (for Δt_3).
+    fn add_forces(&self, i: usize, fluid: &FluidSide<'_>, rates: &mut ParticleRates);
+
+    /// The walls' time-step limit (s) given the smallest `nearest_wall` of the rates: Δt_3 of
+    /// section 3.5 for the repulsive walls.
+    fn time_step_limit(&self, nearest_wall: Real) -> Real;
+
+    /// Force of the liquid on each wall particle (N/m, earth frame), with the fluid–wall pairs of
+    /// the last list update.
+    fn forces_on_wall_particles(&self, fluid: &FluidParticles) -> Vec<[Real; 2]>;
+
+    /// The pressure the wall feels (Pa) at `tank_point` when it lies on a wall, None elsewhere,
+    /// with the fluid–wall pairs of the last list update.
+    fn wall_pressure(
+        &self,
+        fluid: &FluidParticles,
+        kernel: &CubicSpline,
+        tank_point: [Real; 2],
+    ) -> Option<Real>;
+}
+
+/// The wall model a case chose. Passes that loop over pairs match on it once and run
+/// monomorphised for the model (see `Simulation`'s `with_wall_model!`); the trait
+/// implementation below serves the rest.
+#[derive(Debug, Clone)]
+pub enum Walls {
+    /// Repulsive boundary particles, eqs. (9)-(11).
+    Repulsive(RepulsiveWalls),
+}
+
+impl WallModel for Walls {
+    fn particles(&self) -> &BoundaryParticles {
+        match self {
+            Walls::Repulsive(walls) => walls.particles(),
+        }
+    }
+
+    fn place(&mut self, tank: &TankInstant<'_>) {
+        match self {
+            Walls::Repulsive(walls) => walls.place(tank),
+        }
+    }
+
+    fn rebuild_pairs(&mut self, fluid: &FluidParticles) {
+        match self {
+            Walls::Repulsive(walls) => walls.rebuild_pairs(fluid),
+        }
+    }
+
+    fn refresh_pairs(&mut self, fluid: &FluidParticles) {
+        match self {
+            Walls::Repulsive(walls) => walls.refresh_pairs(fluid),
+        }
+    }
+
+    fn prepare_forces(&mut self, fluid: &FluidSide<'_>) {
+        match self {
+            Walls::Repulsive(walls) => walls.prepare_forces(fluid),
+        }
+    }
+
+    #[inline]
+    fn add_density_rate(&self, i: usize, fluid: &FluidParticles, density_rate: &mut Real) {
+        match self {
+            Walls::Repulsive(walls) => walls.add_density_rate(i, fluid, density_rate),
+        }
+    }
+
+    #[inline]
+    fn add_forces(&self, i: usize, fluid: &FluidSide<'_>, rates: &mut ParticleRates) {
+        match self {
+            Walls::Repulsive(walls) => walls.add_forces(i, fluid, rates),
+        }
+    }
+
+    fn time_step_limit(&self, nearest_wall: Real) -> Real {
+        match self {
+            Walls::Repulsive(walls) => walls.time_step_limit(nearest_wall),
+        }
+    }
+
+    fn forces_on_wall_particles(&self, fluid: &FluidParticles) -> Vec<[Real; 2]> {
+        match self {
+            Walls::Repulsive(walls) => walls.forces_on_wall_particles(fluid),
+        }
+    }
+
+    fn wall_pressure(
+        &self,
+        fluid: &FluidParticles,
+        kernel: &CubicSpline,
+        tank_point: [Real; 2],
+    ) -> Option<Real> {
+        match self {
+            Walls::Repulsive(walls) => walls.wall_pressure(fluid, kernel, tank_point),
+        }
+    }
+}
+
+/// Read access to the wall particles (`simulation.boundary.x`, `.len()`, …), whatever the model.
+impl std::ops::Deref for Walls {
+    type Target = BoundaryParticles;
+
+    fn deref(&self) -> &BoundaryParticles {
+        self.particles()
+    }
+}
