@@ -2,8 +2,8 @@
 //! by kernel interpolation (the cubic spline of eq. 1).
 
 use crate::case::Case;
-use crate::neighbors::CellList;
 use crate::solver::Simulation;
+use crate::sph::neighbors::CellList;
 use crate::Real;
 
 /// Shepard-normalised kernel interpolation at the earth point `point`:
