@@ -5,7 +5,7 @@
 pub mod passes;
 
 use crate::sph::loads::Loads;
-use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, ParticleOrder};
+use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, ParticleOrder, Queries};
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::sph::SERIAL_LOOP;
@@ -172,8 +172,15 @@ impl PairCache {
             self.cells.mark_permuted();
         }
         let (x, y) = (&fluid.x, &fluid.y);
-        self.list
-            .build(x, y, &self.cells, x, y, self.cells.cell_size(), true);
+        self.list.build(
+            x,
+            y,
+            &self.cells,
+            x,
+            y,
+            self.cells.cell_size(),
+            Queries::SamePoints,
+        );
         walls.rebuild_pairs(fluid);
         self.built_at
             .get_or_insert_with(Default::default)

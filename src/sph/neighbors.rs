@@ -161,7 +161,7 @@ mod tests {
         }
         // The Verlet list holds exactly the pairs within range, each particle without itself.
         let mut verlet = NeighborList::default();
-        verlet.build(&x, &y, &list, &x, &y, range, true);
+        verlet.build(&x, &y, &list, &x, &y, range, Queries::SamePoints);
         for i in (0..n).step_by(7) {
             let mut found: Vec<usize> = verlet.of(i).iter().map(|&j| j as usize).collect();
             found.sort();
@@ -190,6 +190,15 @@ struct BlockList {
     ends: Vec<usize>,
 }
 
+/// Whose neighbours a `NeighborList` holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Queries {
+    /// The listed points' own (fluid pairs): a point is not its own neighbour.
+    SamePoints,
+    /// Other points' (fluid particles near wall particles).
+    OtherPoints,
+}
+
 /// Compressed lists of neighbour indices, one slice per particle (Verlet list): the candidates
 /// within `radius` when it was built, in the cell list's fixed order.
 #[derive(Debug, Clone, Default)]
@@ -201,7 +210,8 @@ pub struct NeighborList {
 
 impl NeighborList {
     /// Rebuilds the list of, for every query point (qx[i], qy[i]), the points of `cells` (built
-    /// on `px`, `py`) closer than `radius`, skipping the point itself when `exclude_self`.
+    /// on `px`, `py`) closer than `radius`; with `Queries::SamePoints` each point's list skips
+    /// the point itself.
     /// Blocks of query points are searched in parallel, then joined in order: the result does
     /// not depend on the thread count.
     #[allow(clippy::too_many_arguments)]
@@ -213,11 +223,12 @@ impl NeighborList {
         px: &[Real],
         py: &[Real],
         radius: Real,
-        exclude_self: bool,
+        queries: Queries,
     ) {
         use rayon::prelude::*;
         debug_assert!(radius <= cells.cell_size() * (1.0 + 1e-12));
         let radius_squared = radius * radius;
+        let exclude_self = queries == Queries::SamePoints;
         let sorted = cells.sorted_order();
         let block_count = qx.len().div_ceil(BUILD_BLOCK);
         self.blocks.resize_with(block_count, BlockList::default);

@@ -2,7 +2,7 @@
 //! the walls may have moved a pair into range.
 
 use super::particles::BoundaryParticles;
-use crate::sph::neighbors::{BuildPositions, CellList, NeighborList};
+use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, Queries};
 use crate::sph::particles::FluidParticles;
 use crate::Real;
 
@@ -41,7 +41,7 @@ impl WallPairs {
             &walls.x,
             &walls.y,
             self.cells.cell_size(),
-            false,
+            Queries::OtherPoints,
         );
         let [fluid_at_build, walls_at_build] = self.built_at.get_or_insert_with(Default::default);
         fluid_at_build.record(&fluid.x, &fluid.y);
