@@ -144,13 +144,16 @@ impl WallModel for RepulsiveWalls {
     /// On a wall (within dp/2 of it): the normal force of the liquid on the wall's boundary
     /// particles per unit length (the reactions of eqs. 9-11, those eq. 12 sums),
     /// Shepard-averaged along the wall with the kernel's weights over ±2h. None off the walls,
-    /// or with no boundary particle near.
+    /// with no boundary particle near, or before the first list build (no reactions yet).
     fn wall_pressure(
         &self,
         fluid: &FluidParticles,
         kernel: &CubicSpline,
         tank_point: [Real; 2],
     ) -> Option<Real> {
+        if !self.pairs.is_built() {
+            return None;
+        }
         let tank = &self.tank;
         let [x, y] = tank_point;
         let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
