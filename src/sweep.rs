@@ -888,13 +888,16 @@ pub fn compute_frequency(
     Ok(result)
 }
 
+/// A point of a batch of sweeps: the job's index and the frequency.
+pub type Point = (usize, Real);
+
 /// The (job, ω) points of a batch still to compute, the longest first, with each job's outcome
 /// so far (merged and skipped frequencies).
 pub fn pending_points(
     jobs: &[SweepJob],
     window_scale: Real,
     force: bool,
-) -> Result<(Vec<SweepOutcome>, Vec<(usize, Real)>), SweepError> {
+) -> Result<(Vec<SweepOutcome>, Vec<Point>), SweepError> {
     let mut outcomes: Vec<SweepOutcome> = jobs.iter().map(|_| SweepOutcome::default()).collect();
     let mut pending: Vec<(usize, Real)> = Vec::new();
     for (k, job) in jobs.iter().enumerate() {

@@ -161,7 +161,7 @@ mod tests {
         }
         // The Verlet list holds exactly the pairs within range, each particle without itself.
         let mut verlet = NeighborList::default();
-        verlet.build(&x, &y, &list, &x, &y, range, true);
+        verlet.build(&x, &y, &list, &x, &y, range, Queries::SamePoints);
         for i in (0..n).step_by(7) {
             let mut found: Vec<usize> = verlet.of(i).iter().map(|&j| j as usize).collect();
             found.sort();
@@ -190,6 +190,15 @@ struct BlockList {
     ends: Vec<usize>,
 }
 
+/// Whose neighbours a `NeighborList` holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Queries {
+    /// The listed points' own (fluid pairs): a point is not its own neighbour.
+    SamePoints,
+    /// Other points' (fluid particles near wall particles).
+    OtherPoints,
+}
+
 /// Compressed lists of neighbour indices, one slice per particle (Verlet list): the candidates
 /// within `radius` when it was built, in the cell list's fixed order.
 #[derive(Debug, Clone, Default)]
@@ -201,7 +210,8 @@ pub struct NeighborList {
 
 impl NeighborList {
     /// Rebuilds the list of, for every query point (qx[i], qy[i]), the points of `cells` (built
-    /// on `px`, `py`) closer than `radius`, skipping the point itself when `exclude_self`.
+    /// on `px`, `py`) closer than `radius`; with `Queries::SamePoints` each point's list skips
+    /// the point itself.
     /// Blocks of query points are searched in parallel, then joined in order: the result does
     /// not depend on the thread count.
     #[allow(clippy::too_many_arguments)]
@@ -213,11 +223,12 @@ impl NeighborList {
         px: &[Real],
         py: &[Real],
         radius: Real,
-        exclude_self: bool,
+        queries: Queries,
     ) {
         use rayon::prelude::*;
         debug_assert!(radius <= cells.cell_size() * (1.0 + 1e-12));
         let radius_squared = radius * radius;
+        let exclude_self = queries == Queries::SamePoints;
         let sorted = cells.sorted_order();
         let block_count = qx.len().div_ceil(BUILD_BLOCK);
         self.blocks.resize_with(block_count, BlockList::default);
@@ -277,5 +288,55 @@ impl NeighborList {
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.indices[self.offsets[i]..self.offsets[i + 1]]
+    }
+}
+
+/// Whether a neighbour-list rebuild may reorder the particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParticleOrder {
+    /// A rebuild puts the particles in cell order, for memory locality in the pair loops.
+    SortOnRebuild,
+    /// The particles keep their order (per-particle arrays held outside stay aligned).
+    Keep,
+}
+
+/// Positions recorded when a Verlet list was built, to tell when it may have gone stale.
+#[derive(Debug, Clone, Default)]
+pub struct BuildPositions {
+    x: Vec<Real>,
+    y: Vec<Real>,
+}
+
+impl BuildPositions {
+    /// Records the points (x[k], y[k]), reusing the buffers.
+    pub fn record(&mut self, x: &[Real], y: &[Real]) {
+        self.x.clear();
+        self.x.extend_from_slice(x);
+        self.y.clear();
+        self.y.extend_from_slice(y);
+    }
+
+    /// The two largest distances moved by any of the points since they were recorded (largest
+    /// first): no pair can have closed in by more than their sum.
+    pub fn largest_displacements(&self, x: &[Real], y: &[Real]) -> [Real; 2] {
+        use rayon::prelude::*;
+        let (x0, y0) = (&self.x, &self.y);
+        // The two largest squared displacements, merged pairwise (exact, so in any order).
+        let push = |[first, second]: [Real; 2], d: Real| {
+            if d > second {
+                [d.max(first), d.min(first)]
+            } else {
+                [first, second]
+            }
+        };
+        let [first, second] = (0..x.len())
+            .into_par_iter()
+            .with_min_len(super::SERIAL_LOOP)
+            .fold(
+                || [0.0, 0.0],
+                |top, k| push(top, (x[k] - x0[k]).powi(2) + (y[k] - y0[k]).powi(2)),
+            )
+            .reduce(|| [0.0, 0.0], |a, b| push(push(a, b[0]), b[1]));
+        [first.sqrt(), second.sqrt()]
     }
 }
