@@ -10,6 +10,8 @@ pub mod analysis;
 pub mod bench;
 pub mod case;
 pub mod csv;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 pub mod folders;
 pub mod geometry;
 pub mod integrators;

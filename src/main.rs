@@ -233,6 +233,11 @@ fn run_cli(cli: Cli) -> Result<()> {
             .build_global()
             .context("setting up the thread pool")?;
     }
+    // A study under MPI talks to the other ranks from this (the main) thread.
+    #[cfg(feature = "mpi")]
+    if let Command::Study { study, out, force } = &cli.command {
+        return study_distributed(study, out, *force, cli.allow_large);
+    }
     // The command itself runs on a worker of the pool: its parallel loops then start on the
     // calling thread instead of handing every loop over to the pool and waiting for it.
     rayon::scope(move |_| dispatch(cli))
@@ -612,7 +617,8 @@ impl slosh::sweep::SweepObserver for StudyBars {
     }
 }
 
-fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Result<()> {
+/// Reads a study and checks every group as a sweep would be checked (the same on every rank).
+fn load_study(path: &Path, allow_large: bool) -> Result<slosh::study::Study> {
     let study =
         slosh::study::Study::load(path).with_context(|| format!("in {}", path.display()))?;
     let concurrent = rayon::current_num_threads();
@@ -626,7 +632,11 @@ fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Res
             allow_large,
         )?;
     }
-    let folder = slosh::study::StudyFolder::open(out, &study)?;
+    Ok(study)
+}
+
+/// One bar over the study's points, one observer per group printing its finished points.
+fn study_bars(study: &slosh::study::Study) -> (ProgressBar, Vec<StudyBars>) {
     let overall = ProgressBar::new(study.points() as u64);
     overall.set_style(
         ProgressStyle::with_template(
@@ -634,7 +644,7 @@ fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Res
         )
         .expect("valid template"),
     );
-    let bars: Vec<StudyBars> = study
+    let bars = study
         .groups
         .iter()
         .map(|g| StudyBars {
@@ -642,21 +652,55 @@ fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Res
             label: g.label(),
         })
         .collect();
-    let started = Instant::now();
-    let outcome = slosh::study::run_study(&study, &folder, force, &|k| &bars[k]);
-    overall.finish_and_clear();
-    let outcome = outcome?;
+    (overall, bars)
+}
+
+/// Prints what a study did and draws its figures.
+fn finish_study(
+    study: &slosh::study::Study,
+    out: &Path,
+    outcome: &slosh::study::StudyOutcome,
+    seconds: Real,
+) -> Result<()> {
     say!(
-        "{} points computed, {} already done, in {:.1} s",
+        "{} points computed, {} already done, in {seconds:.1} s",
         outcome.computed(),
-        outcome.skipped(),
-        started.elapsed().as_secs_f64()
+        outcome.skipped()
     );
     say!("results: {}", out.join("study.csv").display());
-    for file in slosh::study::draw_study_figures(&folder, &study, &outcome.rows)? {
+    for file in slosh::study::draw_study_figures(out, study, &outcome.rows)? {
         say!("figure: {}", file.display());
     }
     Ok(())
+}
+
+/// `slosh study` over the MPI ranks of `mpirun` (one rank: the one-process study).
+#[cfg(feature = "mpi")]
+fn study_distributed(path: &Path, out: &Path, force: bool, allow_large: bool) -> Result<()> {
+    let universe = mpi::initialize().context("initialising MPI")?;
+    let world = universe.world();
+    let study = load_study(path, allow_large)?;
+    let (overall, bars) = study_bars(&study);
+    let started = Instant::now();
+    let outcome =
+        slosh::distributed::run_study_distributed(&world, &study, out, force, &|k| &bars[k]);
+    overall.finish_and_clear();
+    match outcome? {
+        slosh::distributed::RankOutcome::Coordinator(outcome) => {
+            finish_study(&study, out, &outcome, started.elapsed().as_secs_f64())
+        }
+        slosh::distributed::RankOutcome::Worker { .. } => Ok(()),
+    }
+}
+
+fn study_command(path: &Path, out: &Path, force: bool, allow_large: bool) -> Result<()> {
+    let study = load_study(path, allow_large)?;
+    let folder = slosh::study::StudyFolder::open(out, &study)?;
+    let (overall, bars) = study_bars(&study);
+    let started = Instant::now();
+    let outcome = slosh::study::run_study(&study, &folder, force, &|k| &bars[k]);
+    overall.finish_and_clear();
+    finish_study(&study, out, &outcome?, started.elapsed().as_secs_f64())
 }
 
 /// Reads and checks a reference CSV (text and points); a missing file is an error.

@@ -566,12 +566,12 @@ pub fn run_study<'o>(
 /// per group, and maps of the counteracting moment over (ω, depth) — over (ω, the first axis)
 /// when the study has no depth axis — one map per combination of the other axes.
 pub fn draw_study_figures(
-    folder: &StudyFolder,
+    folder: &Path,
     study: &Study,
     rows: &[StudyRow],
 ) -> Result<Vec<PathBuf>, crate::report::ReportError> {
     use crate::report::{draw_curves, draw_map};
-    let dir = folder.dir().join("figures");
+    let dir = folder.join("figures");
     std::fs::create_dir_all(&dir).map_err(|e| crate::report::ReportError {
         path: dir.display().to_string(),
         message: e.to_string(),

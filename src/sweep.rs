@@ -459,6 +459,11 @@ impl SweepFolder {
         Ok(stored)
     }
 
+    /// The stored result of ω if it passes its checks (of any window).
+    pub fn finished_result(&self, omega: Real) -> Option<FrequencyResult> {
+        self.check(&self.result_path(omega)).ok()
+    }
+
     /// Every result in the folder that passes its checks, by increasing ω.
     pub fn all_results(&self) -> Result<Vec<FrequencyResult>, SweepError> {
         Ok(self.stored_results()?.results)

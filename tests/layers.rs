@@ -24,12 +24,23 @@ const LAYERS: &[Layer] = &[
         modules: &["sph"],
         may_import: Some(&[]),
     },
-    // The tank's description: its shape, its motion and the case file. Not checked yet (motion
-    // reads the case to build a motion from it).
+    // Reading numeric CSV text (motion tables, signals, digitised data).
+    Layer {
+        name: "inputs",
+        modules: &["csv"],
+        may_import: Some(&[]),
+    },
+    // The tank's shape and motion.
     Layer {
         name: "tank",
-        modules: &["geometry", "motion", "case"],
-        may_import: None,
+        modules: &["geometry", "motion"],
+        may_import: Some(&["inputs"]),
+    },
+    // The case file: the tank, the liquid, the model's choices, the motion.
+    Layer {
+        name: "case",
+        modules: &["case"],
+        may_import: Some(&["tank", "inputs"]),
     },
     // The walls take the tank's shape and pose from the tank layer, nothing else from it.
     Layer {
@@ -48,21 +59,51 @@ const LAYERS: &[Layer] = &[
         modules: &["pairs"],
         may_import: Some(&["sph", "walls"]),
     },
+    // The solver and its set-up from a case.
     Layer {
         name: "solver",
         modules: &["solver"],
-        may_import: Some(&["sph", "tank", "walls", "integrators", "pairs"]),
+        may_import: Some(&["sph", "tank", "case", "walls", "integrators", "pairs"]),
     },
-    // Analysis of the results and the programs built on the solver. Not checked yet.
+    // The first-harmonic analysis of any signal.
+    Layer {
+        name: "analysis",
+        modules: &["analysis"],
+        may_import: Some(&[]),
+    },
+    // The programs built on the solver; among themselves their imports form no circle either
+    // (`top_level_modules_import_each_other_in_no_circle`).
     Layer {
         name: "applications",
         modules: &[
-            "analysis", "probes", "run", "sweep", "io", "validate", "report", "bench", "main",
+            "probes",
+            "run",
+            "io",
+            "resources",
+            "folders",
+            "sweep",
+            "report",
+            "study",
+            "distributed",
+            "validate",
+            "bench",
+            "main",
         ],
-        may_import: None,
+        may_import: Some(&[
+            "sph",
+            "inputs",
+            "tank",
+            "case",
+            "walls",
+            "integrators",
+            "pairs",
+            "solver",
+            "analysis",
+            "old paths",
+        ]),
     },
     // Old paths re-exported by lib.rs (`crate::kernel` is `sph::kernel` plus the walls' boundary
-    // profile, …): the checked layers must use the real paths.
+    // profile, …): the layers below the applications must use the real paths.
     Layer {
         name: "old paths",
         modules: &[
@@ -272,6 +313,50 @@ fn lower_layers_import_only_the_layers_below_them() {
         "imports against the layers:\n{}",
         violations.join("\n")
     );
+}
+
+#[test]
+fn top_level_modules_import_each_other_in_no_circle() {
+    use std::collections::BTreeMap;
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for file in rust_files(&source_root()) {
+        let path = module_path(&file);
+        let Some(top) = path.first() else {
+            continue;
+        };
+        let edges = graph.entry(top.clone()).or_default();
+        for name in imported_top_names(&file) {
+            if name != *top && layer_of_module(&name).is_some() {
+                edges.insert(name);
+            }
+        }
+    }
+    /// Depth-first search that fails on a module already on the current path.
+    fn visit(
+        module: &str,
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) {
+        if done.contains(module) {
+            return;
+        }
+        assert!(
+            !path.iter().any(|m| m == module),
+            "modules import each other in a circle: {} -> {module}",
+            path.join(" -> ")
+        );
+        path.push(module.to_string());
+        for next in graph.get(module).into_iter().flatten() {
+            visit(next, graph, path, done);
+        }
+        path.pop();
+        done.insert(module.to_string());
+    }
+    let mut done = BTreeSet::new();
+    for module in graph.keys() {
+        visit(module, &graph, &mut Vec::new(), &mut done);
+    }
 }
 
 #[test]
