@@ -145,3 +145,113 @@ pub fn bench_one(case: &Case, warmup_steps: u64) -> Result<BenchRow, RunError> {
             / motion.fluid_particles.max(1) as Real,
     })
 }
+
+/// Why a benchmark configuration could not be timed.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The child process could not be started.
+    #[error("running a benchmark configuration: {0}")]
+    Spawn(std::io::Error),
+    /// The configuration failed.
+    #[error("benchmark at {particles} particles, {threads} threads failed: {message}")]
+    Failed {
+        /// Fluid particles asked for.
+        particles: usize,
+        /// Threads.
+        threads: usize,
+        /// Its standard error.
+        message: String,
+    },
+    /// Its row could not be read.
+    #[error("unreadable benchmark row `{0}`")]
+    Row(String),
+    /// The sweep failed.
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
+}
+
+/// Times one configuration in a child process of `exe` (`slosh bench-one`), so that the peak
+/// memory measured is that configuration's alone; returns its CSV line and row.
+pub fn time_in_child(
+    exe: &std::path::Path,
+    particles: usize,
+    threads: usize,
+    sim_time: Real,
+    warmup_steps: u64,
+) -> Result<(String, BenchRow), BenchError> {
+    let output = std::process::Command::new(exe)
+        .args(["--threads", &threads.to_string(), "bench-one"])
+        .args(["--particles", &particles.to_string()])
+        .args(["--sim-time", &sim_time.to_string()])
+        .args(["--warmup-steps", &warmup_steps.to_string()])
+        .output()
+        .map_err(BenchError::Spawn)?;
+    if !output.status.success() {
+        return Err(BenchError::Failed {
+            particles,
+            threads,
+            message: String::from_utf8_lossy(&output.stderr).into_owned(),
+        });
+    }
+    let line = String::from_utf8_lossy(&output.stdout).trim().to_string();
+    let row = BenchRow::from_csv(&line).ok_or_else(|| BenchError::Row(line.clone()))?;
+    Ok((line, row))
+}
+
+/// The whole default sweep, timed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepBench {
+    /// Frequencies run.
+    pub frequencies: usize,
+    /// Time steps of all their motions.
+    pub steps: u64,
+    /// Simulated seconds: every frequency's motion and one settling.
+    pub simulated_seconds: Real,
+    /// Wall-clock seconds of the whole sweep.
+    pub wall_seconds: Real,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+impl SweepBench {
+    /// The CSV header and row.
+    pub fn to_csv(&self) -> String {
+        format!(
+            "frequencies,steps,simulated_s,wall_s,threads\n{},{},{:.3},{:.3},{}\n",
+            self.frequencies, self.steps, self.simulated_seconds, self.wall_seconds, self.threads
+        )
+    }
+}
+
+/// Runs the paper's whole default sweep (32 frequencies, default windows) in a fresh temporary
+/// folder, removed afterwards: the sweep's speed target.
+pub fn time_default_sweep(
+    observer: &dyn crate::sweep::SweepObserver,
+) -> Result<SweepBench, BenchError> {
+    let case = Case::paper();
+    let omegas = crate::sweep::paper_omegas();
+    let dir = std::env::temp_dir().join(format!("slosh-bench-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let folder = crate::sweep::SweepFolder::open(&dir, &case)?;
+    let simulated: Real = omegas
+        .iter()
+        .map(|&omega| {
+            let (c, _) = crate::sweep::frequency_case(&case, omega, 1.0);
+            c.motion.periods * c.period()
+        })
+        .sum::<Real>()
+        + case.run.settling_time;
+    let started = Instant::now();
+    let outcome = crate::sweep::run_sweep(&case, &omegas, 1.0, &folder, true, &[], observer);
+    let wall_seconds = started.elapsed().as_secs_f64();
+    drop(folder);
+    let _ = std::fs::remove_dir_all(&dir);
+    let outcome = outcome?;
+    Ok(SweepBench {
+        frequencies: outcome.results.len(),
+        steps: outcome.results.iter().map(|r| r.steps).sum(),
+        simulated_seconds: simulated,
+        wall_seconds,
+        threads: rayon::current_num_threads(),
+    })
+}

@@ -793,26 +793,7 @@ fn bench(
     let mut rows = vec![slosh::bench::BenchRow::CSV_HEADER.to_string()];
     for &n in particles {
         for &t in threads {
-            let output = std::process::Command::new(&exe)
-                .args(["--threads", &t.to_string(), "bench-one"])
-                .args([
-                    "--particles",
-                    &n.to_string(),
-                    "--sim-time",
-                    &sim_time.to_string(),
-                ])
-                .args(["--warmup-steps", &warmup_steps.to_string()])
-                .output()
-                .context("running a benchmark configuration")?;
-            if !output.status.success() {
-                bail!(
-                    "benchmark at {n} particles, {t} threads failed: {}",
-                    String::from_utf8_lossy(&output.stderr)
-                );
-            }
-            let line = String::from_utf8_lossy(&output.stdout).trim().to_string();
-            let row = slosh::bench::BenchRow::from_csv(&line)
-                .with_context(|| format!("unreadable benchmark row `{line}`"))?;
+            let (line, row) = slosh::bench::time_in_child(&exe, n, t, sim_time, warmup_steps)?;
             say!(
                 "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10} {:>9} {:>10.1}",
                 row.fluid_particles,
@@ -841,42 +822,21 @@ fn bench(
 
 /// Times the whole default sweep in a fresh temporary folder and prints one row.
 fn bench_sweep(csv: Option<&Path>) -> Result<()> {
-    let case = Case::paper();
-    let omegas = slosh::sweep::paper_omegas();
-    let dir = std::env::temp_dir().join(format!("slosh-bench-sweep-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let folder = slosh::sweep::SweepFolder::open(&dir, &case)?;
-    let simulated: Real = omegas
-        .iter()
-        .map(|&omega| {
-            let (c, _) = slosh::sweep::frequency_case(&case, omega, 1.0);
-            c.motion.periods * c.period()
-        })
-        .sum::<Real>()
-        + case.run.settling_time;
-    let bars = SweepBars::new(omegas.len());
-    let started = Instant::now();
-    let outcome = slosh::sweep::run_sweep(&case, &omegas, 1.0, &folder, true, &[], &bars);
-    let wall = started.elapsed().as_secs_f64();
+    let bars = SweepBars::new(slosh::sweep::paper_omegas().len());
+    let timed = slosh::bench::time_default_sweep(&bars);
     bars.overall.finish_and_clear();
-    let _ = std::fs::remove_dir_all(&dir);
-    let outcome = outcome?;
-    let steps: u64 = outcome.results.iter().map(|r| r.steps).sum();
-    let threads = rayon::current_num_threads();
+    let b = timed?;
     say!(
-        "default sweep: {} frequencies, {steps} steps, {simulated:.1} simulated s (settling once), {wall:.1} wall s ({:.1} min) on {threads} threads",
-        outcome.results.len(),
-        wall / 60.0
+        "default sweep: {} frequencies, {} steps, {:.1} simulated s (settling once), {:.1} wall s ({:.1} min) on {} threads",
+        b.frequencies,
+        b.steps,
+        b.simulated_seconds,
+        b.wall_seconds,
+        b.wall_seconds / 60.0,
+        b.threads
     );
     if let Some(path) = csv {
-        std::fs::write(
-            path,
-            format!(
-                "frequencies,steps,simulated_s,wall_s,threads\n{},{steps},{simulated:.3},{wall:.3},{threads}\n",
-                outcome.results.len()
-            ),
-        )
-        .with_context(|| format!("writing {}", path.display()))?;
+        std::fs::write(path, b.to_csv()).with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
 }
