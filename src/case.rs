@@ -730,6 +730,30 @@ impl Case {
             .find(|h| h.omega == self.motion.omega && h.amplitude != 0.0)
     }
 
+    /// First-harmonic amplitude (N·m) of the tank moment if the liquid stayed at rest relative to
+    /// the tank, against the case's phase reference: the static moment of the tilted tank under a
+    /// roll θa sin ωt (the case's, or a harmonic roll component's); that of the apparent heel
+    /// under a sway of amplitude A (acceleration A ω²); zero under heave, which leaves the liquid
+    /// level. Exact from the geometry.
+    pub fn quasi_static_amplitude(&self) -> Real {
+        let shape = self.tank_shape();
+        let area = self.tank.breadth * self.liquid.depth;
+        let density = self.liquid.density;
+        let per_width = match self.reference_component() {
+            None => shape.quasi_static_amplitude(self.roll_amplitude(), area, density),
+            Some(h) => match h.dof {
+                Dof::Roll => shape.quasi_static_amplitude(h.amplitude.to_radians(), area, density),
+                Dof::Sway => shape.quasi_static_sway_amplitude(
+                    h.amplitude * h.omega * h.omega,
+                    area,
+                    density,
+                ),
+                Dof::Heave => 0.0,
+            },
+        };
+        per_width * self.tank.width
+    }
+
     /// Roll amplitude θa (rad).
     pub fn roll_amplitude(&self) -> Real {
         self.motion.roll_amplitude_deg.to_radians()

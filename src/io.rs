@@ -449,12 +449,12 @@ impl RunSummary {
             analysis_end_s: Some(r.window.end),
             analysis_periods: Some(r.window.periods),
             settling_time_s: Some(result.settling_time),
-            settling_steps: Some(result.settling_steps),
-            settling_residual_speed_m_per_s: Some(result.settling_residual_speed),
-            steps: Some(result.steps),
+            settling_steps: Some(result.motion.settling_steps),
+            settling_residual_speed_m_per_s: Some(result.motion.settling_residual_speed),
+            steps: Some(result.motion.steps),
             mean_dt_s: Some(result.mean_dt),
-            fluid_particles: Some(result.fluid_particles),
-            boundary_particles: Some(result.boundary_particles),
+            fluid_particles: Some(result.motion.fluid_particles),
+            boundary_particles: Some(result.motion.boundary_particles),
             wall_seconds,
         }
     }
@@ -494,6 +494,70 @@ impl RunSummary {
             self.slosh_version,
             toml::to_string(self).expect("a summary serialises")
         )
+    }
+}
+
+/// Particles at one instant, for the free-surface pictures.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Snapshot {
+    /// Time (s).
+    pub time: Real,
+    /// Roll angle (rad).
+    pub angle: Real,
+    /// x (m), y (m), vx (m/s), vy (m/s), pressure (Pa) of each particle.
+    pub particles: Vec<[Real; 5]>,
+}
+
+impl Snapshot {
+    /// The fluid particles of `simulation` now.
+    pub fn of(simulation: &Simulation) -> Self {
+        let f = &simulation.fluid;
+        Self {
+            time: simulation.time(),
+            angle: simulation.pose_at(simulation.time()).angle,
+            particles: (0..f.len())
+                .map(|k| [f.x[k], f.y[k], f.vx[k], f.vy[k], f.pressure[k]])
+                .collect(),
+        }
+    }
+
+    /// CSV text: a comment line with time and angle, a header, one row per particle.
+    pub fn to_csv(&self) -> String {
+        let mut text = format!(
+            "# t_s = {}, theta_rad = {}\nx_m,y_m,vx_m_per_s,vy_m_per_s,pressure_Pa\n",
+            self.time, self.angle
+        );
+        for p in &self.particles {
+            text.push_str(&format!(
+                "{:.6e},{:.6e},{:.5e},{:.5e},{:.5e}\n",
+                p[0], p[1], p[2], p[3], p[4]
+            ));
+        }
+        text
+    }
+
+    /// Parses `to_csv` output.
+    pub fn from_csv(text: &str) -> Option<Self> {
+        let mut lines = text.lines();
+        let first = lines.next()?.strip_prefix("# ")?;
+        let mut snapshot = Snapshot::default();
+        for part in first.split(", ") {
+            let (key, value) = part.split_once(" = ")?;
+            match key {
+                "t_s" => snapshot.time = value.parse().ok()?,
+                "theta_rad" => snapshot.angle = value.parse().ok()?,
+                _ => {}
+            }
+        }
+        lines.next()?;
+        for line in lines {
+            let v: Vec<Real> = line.split(',').filter_map(|s| s.parse().ok()).collect();
+            if v.len() != 5 {
+                return None;
+            }
+            snapshot.particles.push([v[0], v[1], v[2], v[3], v[4]]);
+        }
+        Some(snapshot)
     }
 }
 

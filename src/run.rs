@@ -98,26 +98,12 @@ pub struct RunResult {
     pub phase_reference: crate::motion::Dof,
     /// Out-of-plane width (m): tank moment = moment per unit width × width.
     pub width: Real,
-    /// Steps taken during settling.
-    pub settling_steps: u64,
     /// Settling duration (s).
     pub settling_time: Real,
-    /// Largest particle speed at the end of settling (m/s).
-    pub settling_residual_speed: Real,
-    /// Steps taken during the motion.
-    pub steps: u64,
     /// Mean time step during the motion (s).
     pub mean_dt: Real,
-    /// Number of fluid particles.
-    pub fluid_particles: usize,
-    /// Number of boundary particles.
-    pub boundary_particles: usize,
-    /// The moment samples (time s, angle rad, moment N·m/m), every step.
-    pub times: Vec<Real>,
-    /// The phase reference's coordinate at each sample (rad for roll, m for sway or heave).
-    pub references: Vec<Real>,
-    /// Moment per unit width at each sample (N·m/m).
-    pub moments: Vec<Real>,
+    /// The motion's samples and step counts.
+    pub motion: Motion,
 }
 
 impl RunResult {
@@ -253,17 +239,8 @@ pub fn run_settled(
     observer: &mut dyn Observer,
 ) -> Result<RunResult, RunError> {
     let end = case.motion.periods * case.period();
-    let Motion {
-        times,
-        references,
-        moments,
-        steps,
-        settling_steps,
-        settling_residual_speed,
-        fluid_particles,
-        boundary_particles,
-        ..
-    } = run_motion(simulation, case, observer)?;
+    let motion = run_motion(simulation, case, observer)?;
+    let (times, references, moments) = (&motion.times, &motion.references, &motion.moments);
     let window = whole_period_window(
         0.0,
         *times.last().unwrap_or(&0.0),
@@ -271,13 +248,13 @@ pub fn run_settled(
         case.motion.transient_periods,
     )?;
     let omega = case.motion.omega;
-    let response = match response(&times, &references, &moments, omega, window) {
+    let response = match response(times, references, moments, omega, window) {
         Ok(response) => response,
         // No motion at ω to lag behind (e.g. a tabulated motion only): the moment's first
         // harmonic stands, the phase is not a number (the summary leaves it out).
         Err(AnalysisError::NoReference { .. }) => Response {
-            moment: first_harmonic(&times, &moments, omega, window)?,
-            angle: first_harmonic(&times, &references, omega, window)?,
+            moment: first_harmonic(times, moments, omega, window)?,
+            angle: first_harmonic(times, references, omega, window)?,
             phase_lag: Real::NAN,
             window,
         },
@@ -287,15 +264,8 @@ pub fn run_settled(
         response,
         phase_reference: case.phase_reference(),
         width: case.tank.width,
-        settling_steps,
         settling_time: case.run.settling_time,
-        settling_residual_speed,
-        steps,
-        mean_dt: end / steps.max(1) as Real,
-        fluid_particles,
-        boundary_particles,
-        times,
-        references,
-        moments,
+        mean_dt: end / motion.steps.max(1) as Real,
+        motion,
     })
 }

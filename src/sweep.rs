@@ -3,6 +3,7 @@
 
 use crate::case::{checksum, Case};
 use crate::folders::{holds_run, holds_sweep, write_case_files, FolderError, FolderLock};
+pub use crate::io::Snapshot;
 use crate::io::{write_atomically, RunWriter};
 use crate::motion::Dof;
 use crate::run::{run_settled, settle, Observer, RunError, Sample, Silent};
@@ -650,25 +651,9 @@ fn validated_frequency_case(
 }
 
 /// First-harmonic amplitude (N·m) of the tank moment if the liquid stayed at rest relative to
-/// the tank, against the case's phase reference: the static moment of the tilted tank under a
-/// roll θa sin ωt (the case's, or a harmonic roll component's); that of the apparent heel under a
-/// sway of amplitude A (acceleration A ω²);
-/// zero under heave, which leaves a level liquid level. Exact from the geometry.
+/// the tank (`Case::quasi_static_amplitude`).
 pub fn quasi_static_amplitude(case: &Case) -> Real {
-    let shape = case.tank_shape();
-    let area = case.tank.breadth * case.liquid.depth;
-    let density = case.liquid.density;
-    let per_width = match case.reference_component() {
-        None => shape.quasi_static_amplitude(case.roll_amplitude(), area, density),
-        Some(h) => match h.dof {
-            Dof::Roll => shape.quasi_static_amplitude(h.amplitude.to_radians(), area, density),
-            Dof::Sway => {
-                shape.quasi_static_sway_amplitude(h.amplitude * h.omega * h.omega, area, density)
-            }
-            Dof::Heave => 0.0,
-        },
-    };
-    per_width * case.tank.width
+    case.quasi_static_amplitude()
 }
 
 /// Keeps the particle state at the last up-crossing through zero and the last maximum of the
@@ -678,69 +663,6 @@ struct SurfaceCapture {
     previous: Option<(Real, Real)>,
     at_zero: Option<Snapshot>,
     at_max: Option<Snapshot>,
-}
-
-/// Particles at one instant, for the free-surface pictures.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Snapshot {
-    /// Time (s).
-    pub time: Real,
-    /// Roll angle (rad).
-    pub angle: Real,
-    /// x (m), y (m), vx (m/s), vy (m/s), pressure (Pa) of each particle.
-    pub particles: Vec<[Real; 5]>,
-}
-
-impl Snapshot {
-    fn of(simulation: &Simulation) -> Self {
-        let f = &simulation.fluid;
-        Self {
-            time: simulation.time(),
-            angle: simulation.pose_at(simulation.time()).angle,
-            particles: (0..f.len())
-                .map(|k| [f.x[k], f.y[k], f.vx[k], f.vy[k], f.pressure[k]])
-                .collect(),
-        }
-    }
-
-    /// CSV text: a comment line with time and angle, a header, one row per particle.
-    pub fn to_csv(&self) -> String {
-        let mut text = format!(
-            "# t_s = {}, theta_rad = {}\nx_m,y_m,vx_m_per_s,vy_m_per_s,pressure_Pa\n",
-            self.time, self.angle
-        );
-        for p in &self.particles {
-            text.push_str(&format!(
-                "{:.6e},{:.6e},{:.5e},{:.5e},{:.5e}\n",
-                p[0], p[1], p[2], p[3], p[4]
-            ));
-        }
-        text
-    }
-
-    /// Parses `to_csv` output.
-    pub fn from_csv(text: &str) -> Option<Self> {
-        let mut lines = text.lines();
-        let first = lines.next()?.strip_prefix("# ")?;
-        let mut snapshot = Snapshot::default();
-        for part in first.split(", ") {
-            let (key, value) = part.split_once(" = ")?;
-            match key {
-                "t_s" => snapshot.time = value.parse().ok()?,
-                "theta_rad" => snapshot.angle = value.parse().ok()?,
-                _ => {}
-            }
-        }
-        lines.next()?;
-        for line in lines {
-            let v: Vec<Real> = line.split(',').filter_map(|s| s.parse().ok()).collect();
-            if v.len() != 5 {
-                return None;
-            }
-            snapshot.particles.push([v[0], v[1], v[2], v[3], v[4]]);
-        }
-        Some(snapshot)
-    }
 }
 
 impl SurfaceCapture {
@@ -1011,7 +933,7 @@ fn run_one(
         quasi_static_amplitude_nm: quasi_static,
         window,
         periods_analysed: r.window.periods,
-        steps: run.steps,
+        steps: run.motion.steps,
         wall_seconds,
         case_fingerprint: folder.fingerprint.clone(),
         window_scale,

@@ -24,10 +24,10 @@ fn identical_for_repeats_and_thread_counts() {
     let one = run_with_threads(1);
     let again = run_with_threads(1);
     let two = run_with_threads(2);
-    assert!(one.moments.len() > 1000);
+    assert!(one.motion.moments.len() > 1000);
     for other in [&again, &two] {
-        assert_eq!(one.times, other.times);
-        assert_eq!(one.moments, other.moments);
+        assert_eq!(one.motion.times, other.motion.times);
+        assert_eq!(one.motion.moments, other.motion.moments);
         assert_eq!(one.response, other.response);
     }
 }
