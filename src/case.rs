@@ -30,6 +30,10 @@ pub struct Case {
     /// Pressure probes: points fixed to the tank.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub probes: Vec<ProbeSection>,
+    /// The ship (or test rig) carrying the tank, for `slosh ship` and `slosh tune`; a sweep's
+    /// results do not depend on it (it is left out of the fingerprint).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ship: Option<crate::ship::ShipSection>,
     /// The motion table named by `motion.table`, read by `Case::load` (not part of the TOML).
     #[serde(skip)]
     pub motion_table: Option<crate::motion::MotionTable>,
@@ -603,6 +607,9 @@ impl Case {
                 ));
             }
         }
+        if let Some(ship) = &self.ship {
+            ship.validate()?;
+        }
         Ok(())
     }
 
@@ -759,11 +766,13 @@ impl Case {
     }
 
     /// A stable hash (FNV-1a, 64 bit) of everything that sets the case's results: its TOML text
-    /// without the table's file name, and the table's contents. A case moved with its table
-    /// into an output folder keeps its fingerprint; an edited table changes it.
+    /// without the table's file name and the `[ship]` section (the tank's results do not depend
+    /// on the ship), and the table's contents. A case moved with its table into an output folder
+    /// keeps its fingerprint; an edited table changes it.
     pub fn fingerprint(&self) -> u64 {
         let mut without_path = self.clone();
         without_path.motion.table = None;
+        without_path.ship = None;
         let hash = fnv1a(FNV_OFFSET, without_path.to_toml().as_bytes());
         match &self.motion_table_csv {
             None => hash,

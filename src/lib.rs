@@ -24,6 +24,7 @@ pub mod probes;
 pub mod report;
 pub mod resources;
 pub mod run;
+pub mod ship;
 pub mod solver;
 pub mod sweep;
 pub mod validate;

@@ -163,6 +163,31 @@ enum Command {
         #[arg(long, default_value = "slosh-validation")]
         out: PathBuf,
     },
+    /// The ship's roll with and without the stabilizer tank, in the frequency domain, from
+    /// finished sweeps of the tank at one or more roll amplitudes: ship.csv and the figures.
+    Ship {
+        /// Case file with a [ship] section; its tank and liquid are the sweeps'.
+        case: PathBuf,
+        /// Finished sweep folders of the tank (`slosh sweep --out DIR`), comma separated, one per
+        /// roll amplitude.
+        #[arg(long, value_delimiter = ',', required = true)]
+        sweeps: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "slosh-ship")]
+        out: PathBuf,
+        /// Frequencies of the study, evenly spaced over the range the sweeps cover (ship scale).
+        #[arg(long, default_value_t = 201)]
+        points: usize,
+    },
+    /// The fill depth that puts the tank's first linear sloshing frequency at the ship's roll
+    /// frequency (with [ship] tank_scale λ, the simulated tank is tuned to W·√λ).
+    Tune {
+        /// Case file (its tank; its [ship] section's tank_scale, if any).
+        case: PathBuf,
+        /// The ship's natural roll frequency W (rad/s, ship scale).
+        #[arg(long)]
+        ship_omega: Real,
+    },
     /// Print the embedded default case (the paper's) as a TOML file to start from.
     Case,
     /// First harmonic of a measured signal (CSV: time s, angle, moment), the angle's own first
@@ -306,6 +331,13 @@ fn dispatch(cli: Cli) -> Result<()> {
             refine,
             out,
         } => validate(only.as_deref(), list, refine, &out, allow_large),
+        Command::Ship {
+            case,
+            sweeps,
+            out,
+            points,
+        } => ship(&case, &sweeps, &out, points),
+        Command::Tune { case, ship_omega } => tune(&case, ship_omega),
         Command::Case => {
             say_raw!("{DEFAULT_CASE_TOML}");
             Ok(())
@@ -423,6 +455,91 @@ fn analyze(
     say!("phase_reference = \"{}\"", reference.name());
     say!("in_phase = {:.6e}", r.in_phase());
     say!("counteracting = {:.6e}", r.counteracting());
+    Ok(())
+}
+
+/// `slosh ship`: reads the case's [ship] section and the sweeps, solves the roll at every
+/// frequency, writes ship.csv and the figures, and prints the headline numbers.
+fn ship(case_path: &Path, sweeps: &[PathBuf], out: &Path, points: usize) -> Result<()> {
+    let case = load_case(Some(case_path))?;
+    let ship = slosh::ship::ShipSection::of_case(&case, case_path)?;
+    let loaded = slosh::ship::load_sweeps(sweeps, &case)?;
+    for warning in &loaded.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let study = slosh::ship::study(ship, &loaded.table, points)?;
+    let tank_omega_1 = ship.scaling().ship_omega(case.first_sloshing_frequency());
+    let outputs = slosh::ship::write_outputs(out, &study, ship, tank_omega_1)?;
+    let natural = ship.natural_frequency();
+    say!(
+        "# ship: natural roll frequency √(C/I) = {natural:.4} rad/s (period {:.3} s); tank ω_1 at the ship's scale {tank_omega_1:.4} rad/s (tank_scale {}, {} tank(s))",
+        2.0 * std::f64::consts::PI / natural,
+        ship.tank_scale,
+        ship.tanks
+    );
+    for s in loaded.table.sweeps() {
+        say!(
+            "# sweep {}: θa = {}°, {} frequencies",
+            s.source,
+            s.roll_amplitude.to_degrees(),
+            s.points.len()
+        );
+    }
+    say!(
+        "# {} frequencies from {:.4} to {:.4} rad/s (ship scale), external moment {} N·m",
+        study.rows.len(),
+        study.omega_range.0,
+        study.omega_range.1,
+        ship.external_moment
+    );
+    if let Some(r) = &study.at_natural_frequency {
+        let (without, with) = (r.without_tank.amplitude(), r.with_tank.amplitude());
+        say!(
+            "at √(C/I) = {:.4} rad/s: roll {:.3}° without the tank, {:.3}° with it ({:+.1}%); tank moment {:.4e} N·m in phase, {:.4e} N·m counteracting",
+            r.omega,
+            without.to_degrees(),
+            with.to_degrees(),
+            100.0 * (with / without - 1.0),
+            r.with_tank.tank_in_phase(),
+            r.with_tank.tank_counteracting()
+        );
+    }
+    let ((omega_without, without), (omega_with, with)) = study.largest_rolls();
+    say!(
+        "largest roll: {:.3}° at {omega_without:.4} rad/s without the tank, {:.3}° at {omega_with:.4} rad/s with it",
+        without.to_degrees(),
+        with.to_degrees()
+    );
+    for warning in study.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    say!("results: {}", outputs.csv.display());
+    for file in outputs.figures {
+        say!("figure: {}", file.display());
+    }
+    Ok(())
+}
+
+/// `slosh tune`: prints the tuned depth and its check.
+fn tune(case_path: &Path, ship_omega: Real) -> Result<()> {
+    let case = load_case(Some(case_path))?;
+    let t = slosh::ship::tune(&case, ship_omega)?;
+    say!("ship_omega_rad_per_s = {}", t.ship_omega);
+    say!("tank_scale = {}", t.tank_scale);
+    say!("model_omega_rad_per_s = {}", t.model_omega);
+    say!(
+        "depth_m = {:.6}  # liquid.depth of the simulated tank",
+        t.depth
+    );
+    say!("ship_depth_m = {:.6}", t.ship_depth);
+    say!(
+        "omega_1_rad_per_s = {:.6}  # recomputed from depth_m",
+        t.omega_1
+    );
+    say!("deep_water_limit_rad_per_s = {:.6}", t.deep_water_limit);
+    for note in &t.notes {
+        eprintln!("note: {note}");
+    }
     Ok(())
 }
 

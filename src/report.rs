@@ -507,3 +507,107 @@ pub fn redraw_sweep(
         rejected: stored.rejected,
     })
 }
+
+/// Named curves against one x axis, with vertical marks, the y axis from zero (or below).
+struct Curves<'a> {
+    title: &'a str,
+    labels: (&'a str, &'a str),
+    curves: &'a [(String, Vec<(Real, Real)>)],
+    marks: &'a [(String, Real)],
+}
+
+/// Colours of successive curves.
+const CURVE_COLOURS: [RGBColor; 4] = [
+    RGBColor(30, 90, 200),
+    RGBColor(210, 40, 40),
+    RGBColor(20, 150, 60),
+    RGBColor(0, 0, 0),
+];
+
+impl Figure for Curves<'_> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(|e| e.to_string())?;
+        let points = || self.curves.iter().flat_map(|(_, c)| c.iter());
+        let (x0, x1) = range_of(points().map(|p| p.0));
+        let (y0, y1) = range_of(points().map(|p| p.1).chain(std::iter::once(0.0)));
+        let mut chart = ChartBuilder::on(area)
+            .caption(self.title, (FONT, 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(self.labels.0)
+            .y_desc(self.labels.1)
+            .label_style((FONT, 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (k, (label, x)) in self.marks.iter().enumerate() {
+            if *x > x0 && *x < x1 {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(*x, y0), (*x, y1)],
+                        ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                // Labels staggered down the top, so that two close marks stay readable.
+                let y = y1 - (0.04 + 0.05 * k as Real) * (y1 - y0);
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        label.clone(),
+                        (*x, y),
+                        (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
+                    )))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        for (k, (label, curve)) in self.curves.iter().enumerate() {
+            let colour = CURVE_COLOURS[k % CURVE_COLOURS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    curve.iter().cloned(),
+                    colour.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?
+                .label(label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 15))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}
+
+/// Draws named curves (lines) of y against x with vertical marks at `marks` (label, x), as
+/// `stem`.png and .svg; `labels` are the x and y axis titles.
+pub fn draw_curves(
+    stem: &Path,
+    title: &str,
+    labels: (&str, &str),
+    curves: &[(String, Vec<(Real, Real)>)],
+    marks: &[(String, Real)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    both_formats(
+        stem,
+        SIZE,
+        &Curves {
+            title,
+            labels,
+            curves,
+            marks,
+        },
+    )
+}
