@@ -479,7 +479,7 @@ fn ship(case_path: &Path, sweeps: &[PathBuf], out: &Path, points: usize) -> Resu
     );
     for s in loaded.table.sweeps() {
         say!(
-            "# sweep {}: θa = {}°, {} frequencies",
+            "# sweep {}: θa = {:.4}°, {} frequencies",
             s.source,
             s.roll_amplitude.to_degrees(),
             s.points.len()
