@@ -7,8 +7,8 @@
 //!   I φ̈ + B1 φ̇ + B2 φ̇|φ̇| + Kf sign(φ̇) + C φ = M_ext sin ωt + M_tank
 //!
 //! (the single-degree-of-freedom roll equation of e.g. Lloyd, *Seakeeping: Ship Behaviour in
-//! Rough Weather*, 1989, ch. 14 on roll stabilisation, with the tank's moment on the right-hand
-//! side). The restoring moment is linearised (C sin φ ≈ C φ); the damping terms are replaced by
+//! Rough Weather*, 1989, in its chapters on roll and roll stabilisation, with the tank's moment
+//! on the right-hand side). The restoring moment is linearised (C sin φ ≈ C φ); the damping terms are replaced by
 //! their equivalent linear damping (`equivalent_damping`).
 //!
 //! **Sign convention of the tank's complex moment K.** With the project's conventions
@@ -198,9 +198,11 @@ impl ShipSection {
     }
 }
 
-/// Froude similarity between the simulated tank and the ship's tanks (same liquid, same g):
-/// lengths × λ, times × √λ (so frequencies / √λ), forces × λ³, moments × λ⁴; the moments of
-/// `tanks` identical tanks add.
+/// Froude similarity between the simulated tank and the ship's tanks (same liquid, same g; the
+/// Froude number U/√(gL) kept, e.g. Newman, *Marine Hydrodynamics*, 1977, ch. 2 on model
+/// testing): lengths × λ, times × √λ (so frequencies / √λ), forces × λ³, moments × λ⁴; the
+/// moments of `tanks` identical tanks add. (Viscous effects do not scale so; the SPH's
+/// artificial viscosity is not a physical one anyway.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scaling {
     /// λ, ship tank length over simulated tank length.
@@ -1083,8 +1085,9 @@ pub struct Tuning {
     pub notes: Vec<String>,
 }
 
-/// The depth h (m) whose linear first sloshing frequency ω_1 = √(g k tanh(k h)), k = π/B
-/// (Lamb, *Hydrodynamics*, 1932, §249; the conventions' ω_n with n = 1), equals `omega`:
+/// The depth h (m) whose linear first sloshing frequency ω_1 = √(g k tanh(k h)), k = π/B (the
+/// conventions' ω_n with n = 1: the natural sloshing frequencies of a rectangular tank, e.g.
+/// Faltinsen & Timokha, *Sloshing*, 2009), equals `omega`:
 /// h = atanh(ω²/(g k))/k. Refused when ω is not below the deep-water limit √(g k).
 pub fn depth_for_frequency(breadth: Real, omega: Real) -> Result<Real, ShipError> {
     let k = PI / breadth;
