@@ -22,11 +22,13 @@ pub mod probes;
 pub mod report;
 pub mod resources;
 pub mod run;
+pub mod ship;
 pub mod solver;
 pub mod sph;
 pub mod study;
 pub mod sweep;
 pub mod validate;
+pub mod vessel;
 pub mod walls;
 
 // Old paths, kept for the modules and tests that still use them: the SPH core at the crate

@@ -508,45 +508,29 @@ pub fn redraw_sweep(
     })
 }
 
-/// Several labelled curves of y against x on one chart (a study's groups), as `stem`.png/.svg.
-pub fn draw_curves(
-    stem: &Path,
-    title: &str,
-    labels: (&str, &str),
-    curves: &[(String, Vec<(Real, Real)>)],
-) -> Result<Vec<PathBuf>, ReportError> {
-    both_formats(
-        stem,
-        SIZE,
-        &Curves {
-            title,
-            labels,
-            curves,
-        },
-    )
-}
-
+/// Named curves against one x axis, with vertical marks, the y axis from zero (or below).
 struct Curves<'a> {
     title: &'a str,
     labels: (&'a str, &'a str),
     curves: &'a [(String, Vec<(Real, Real)>)],
+    marks: &'a [(String, Real)],
 }
 
-/// A distinct colour for curve k (a fixed palette, then hues).
-fn curve_colour(k: usize) -> RGBColor {
-    const PALETTE: [(u8, u8, u8); 8] = [
-        (31, 119, 180),
-        (214, 39, 40),
-        (44, 160, 44),
-        (255, 127, 14),
-        (148, 103, 189),
-        (140, 86, 75),
-        (227, 119, 194),
-        (23, 190, 207),
-    ];
-    let (r, g, b) = PALETTE[k % PALETTE.len()];
-    RGBColor(r, g, b)
-}
+/// Colours of successive curves.
+const CURVE_COLOURS: [RGBColor; 8] = [
+    RGBColor(30, 90, 200),
+    RGBColor(210, 40, 40),
+    RGBColor(20, 150, 60),
+    RGBColor(0, 0, 0),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+];
+
+/// Curves with at most this many points get a marker at each (a study's few frequencies);
+/// denser ones (a computed response) are drawn as lines only.
+const MARKED_CURVE_POINTS: usize = 60;
 
 impl Figure for Curves<'_> {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>
@@ -554,14 +538,14 @@ impl Figure for Curves<'_> {
         DB::ErrorType: 'static,
     {
         area.fill(&WHITE).map_err(|e| e.to_string())?;
-        let all = self.curves.iter().flat_map(|(_, c)| c.iter());
-        let (x0, x1) = range_of(all.clone().map(|p| p.0));
-        let (y0, y1) = range_of(all.map(|p| p.1));
+        let points = || self.curves.iter().flat_map(|(_, c)| c.iter());
+        let (x0, x1) = range_of(points().map(|p| p.0));
+        let (y0, y1) = range_of(points().map(|p| p.1).chain(std::iter::once(0.0)));
         let mut chart = ChartBuilder::on(area)
             .caption(self.title, (FONT, 22))
             .margin(15)
             .x_label_area_size(45)
-            .y_label_area_size(70)
+            .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| e.to_string())?;
         chart
@@ -571,11 +555,30 @@ impl Figure for Curves<'_> {
             .label_style((FONT, 15))
             .draw()
             .map_err(|e| e.to_string())?;
-        for (k, (label, points)) in self.curves.iter().enumerate() {
-            let colour = curve_colour(k);
+        for (k, (label, x)) in self.marks.iter().enumerate() {
+            if *x > x0 && *x < x1 {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(*x, y0), (*x, y1)],
+                        ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                // Labels staggered down the top, so that two close marks stay readable.
+                let y = y1 - (0.04 + 0.05 * k as Real) * (y1 - y0);
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        label.clone(),
+                        (*x, y),
+                        (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
+                    )))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        for (k, (label, curve)) in self.curves.iter().enumerate() {
+            let colour = CURVE_COLOURS[k % CURVE_COLOURS.len()];
             chart
                 .draw_series(LineSeries::new(
-                    points.iter().cloned(),
+                    curve.iter().cloned(),
                     colour.stroke_width(2),
                 ))
                 .map_err(|e| e.to_string())?
@@ -583,20 +586,43 @@ impl Figure for Curves<'_> {
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
-            chart
-                .draw_series(points.iter().map(|p| Circle::new(*p, 3, colour.filled())))
-                .map_err(|e| e.to_string())?;
+            if curve.len() <= MARKED_CURVE_POINTS {
+                chart
+                    .draw_series(curve.iter().map(|p| Circle::new(*p, 3, colour.filled())))
+                    .map_err(|e| e.to_string())?;
+            }
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 13))
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FONT, 15))
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
             .map_err(|e| e.to_string())?;
         Ok(())
     }
+}
+
+/// Draws named curves (lines) of y against x with vertical marks at `marks` (label, x), as
+/// `stem`.png and .svg; `labels` are the x and y axis titles.
+pub fn draw_curves(
+    stem: &Path,
+    title: &str,
+    labels: (&str, &str),
+    curves: &[(String, Vec<(Real, Real)>)],
+    marks: &[(String, Real)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    both_formats(
+        stem,
+        SIZE,
+        &Curves {
+            title,
+            labels,
+            curves,
+            marks,
+        },
+    )
 }
 
 /// A map of `value` over (x, y) as coloured cells (blue low to red high) with the scale in the

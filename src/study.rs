@@ -597,12 +597,14 @@ pub fn draw_study_figures(
         "Moment amplitude (first harmonic) per study point",
         ("ω (rad/s)", "moment amplitude (N·m)"),
         &curve(|r| r.amplitude_nm),
+        &[],
     )?;
     files.extend(draw_curves(
         &dir.join("phase_lag"),
         "Phase lag of the moment behind the roll per study point",
         ("ω (rad/s)", "phase lag (degrees)"),
         &curve(|r| r.phase_lag_deg),
+        &[],
     )?);
     let map_axis = study
         .axis_names

@@ -39,7 +39,7 @@ const LAYERS: &[Layer] = &[
     // The case file: the tank, the liquid, the model's choices, the motion.
     Layer {
         name: "case",
-        modules: &["case"],
+        modules: &["case", "vessel"],
         may_import: Some(&["tank", "inputs"]),
     },
     // The walls take the tank's shape and pose from the tank layer, nothing else from it.
@@ -85,6 +85,7 @@ const LAYERS: &[Layer] = &[
             "report",
             "study",
             "distributed",
+            "ship",
             "validate",
             "bench",
             "main",
