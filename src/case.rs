@@ -1,6 +1,8 @@
 //! Case files (TOML): every parameter of a run, the paper's case as the embedded default, and
 //! validation that names the field, the value and what is allowed.
 
+pub mod vessel;
+
 use crate::geometry::TankShape;
 use crate::motion::Dof;
 use crate::Real;
@@ -33,7 +35,7 @@ pub struct Case {
     /// The ship (or test rig) carrying the tank, for `slosh ship` and `slosh tune`; a sweep's
     /// results do not depend on it (it is left out of the fingerprint).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ship: Option<crate::vessel::ShipSection>,
+    pub ship: Option<vessel::ShipSection>,
     /// The motion table named by `motion.table`, read by `Case::load` (not part of the TOML).
     #[serde(skip)]
     pub motion_table: Option<crate::motion::MotionTable>,

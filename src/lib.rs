@@ -28,7 +28,6 @@ pub mod sph;
 pub mod study;
 pub mod sweep;
 pub mod validate;
-pub mod vessel;
 pub mod walls;
 
 // Old paths, kept for the modules and tests that still use them: the SPH core at the crate

@@ -34,7 +34,7 @@ use crate::Real;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-pub use crate::vessel::{ShipSection, MAX_TANKS, TANK_SCALE_LIMITS};
+pub use crate::case::vessel::{ShipSection, MAX_TANKS, TANK_SCALE_LIMITS};
 
 impl ShipSection {
     /// The ship section of a case, or an error naming the case file when it has none.

@@ -39,7 +39,7 @@ const LAYERS: &[Layer] = &[
     // The case file: the tank, the liquid, the model's choices, the motion.
     Layer {
         name: "case",
-        modules: &["case", "vessel"],
+        modules: &["case"],
         may_import: Some(&["tank", "inputs"]),
     },
     // The walls take the tank's shape and pose from the tank layer, nothing else from it.

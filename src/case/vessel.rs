@@ -1,7 +1,7 @@
 //! The `[ship]` section of a case: the roll model of the ship or test rig that carries the tank,
 //! as the case file gives it, and its validation. What is computed with it is in `ship`.
 
-use crate::case::{invalid, non_negative, positive, CaseError};
+use super::{invalid, non_negative, positive, CaseError};
 use crate::Real;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
