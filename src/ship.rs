@@ -463,14 +463,37 @@ pub struct LoadedSweeps {
     pub warnings: Vec<String>,
 }
 
-/// Reads the finished sweeps in `dirs` (each a `slosh sweep` folder: `case.toml`, `runs/`), each
+/// `dirs` with every study folder (one holding `study.toml`) replaced by its groups' sweep
+/// folders, in name order: a study over roll amplitudes is a set of sweeps.
+pub fn expand_studies(dirs: &[PathBuf]) -> Vec<PathBuf> {
+    let mut expanded = Vec::new();
+    for dir in dirs {
+        let groups = dir.join("groups");
+        match std::fs::read_dir(&groups) {
+            Ok(entries) if dir.join("study.toml").exists() => {
+                let mut found: Vec<PathBuf> = entries
+                    .flatten()
+                    .map(|e| e.path())
+                    .filter(|p| p.is_dir())
+                    .collect();
+                found.sort();
+                expanded.extend(found);
+            }
+            _ => expanded.push(dir.clone()),
+        }
+    }
+    expanded
+}
+
+/// Reads the finished sweeps in `dirs` (each a `slosh sweep` folder: `case.toml`, `runs/`; a
+/// study folder stands for its groups' sweep folders), each
 /// at its case's `motion.roll_amplitude_deg`. Each folder is locked while it is read (a sweep
 /// still running there is refused). Every sweep must be a pure roll (no heel, no extra harmonic,
 /// no motion table) of the tank and liquid of `case`.
 pub fn load_sweeps(dirs: &[PathBuf], case: &Case) -> Result<LoadedSweeps, ShipError> {
     let mut sweeps = Vec::new();
     let mut warnings = Vec::new();
-    for dir in dirs {
+    for dir in &expand_studies(dirs) {
         let folder_error = |message: String| ShipError::Folder {
             folder: dir.display().to_string(),
             message,

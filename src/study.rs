@@ -127,8 +127,10 @@ pub struct Group {
 }
 
 impl Group {
-    /// The group's folder name: its overrides as `field=value` joined by `,` (characters
-    /// outside letters, digits and `._=,-` replaced by `_`), or `base` without overrides.
+    /// The group's folder name: its overrides as `field=value` joined by `+` (characters
+    /// outside letters, digits and `._=+-` replaced by `_`; no comma, so that a folder can be
+    /// named in a comma-separated list such as `slosh ship --sweeps`), or `base` without
+    /// overrides.
     pub fn label(&self) -> String {
         if self.overrides.is_empty() {
             return "base".into();
@@ -138,10 +140,10 @@ impl Group {
             .iter()
             .map(|(k, v)| format!("{k}={}", value_text(v)))
             .collect();
-        text.join(",")
+        text.join("+")
             .chars()
             .map(|c| {
-                if c.is_ascii_alphanumeric() || "._=,-".contains(c) {
+                if c.is_ascii_alphanumeric() || "._=+-".contains(c) {
                     c
                 } else {
                     '_'

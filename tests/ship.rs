@@ -359,3 +359,47 @@ fn slosh_tune_gives_the_depth_of_the_ship_frequency() {
         "{depth} vs {expected}"
     );
 }
+
+#[test]
+fn a_study_over_roll_amplitudes_is_the_set_of_sweeps() {
+    let s = sweeps();
+    let omega_1 = s.case.first_sloshing_frequency();
+    let omegas: Vec<toml::Value> = [0.1, 0.5, 1.0, 1.5]
+        .iter()
+        .map(|f| toml::Value::Float(f * omega_1))
+        .collect();
+    let mut axes = std::collections::BTreeMap::new();
+    axes.insert(
+        "motion.roll_amplitude_deg".to_string(),
+        slosh::study::Axis::Values(AMPLITUDES.iter().map(|a| toml::Value::Float(*a)).collect()),
+    );
+    axes.insert(
+        "motion.omega".to_string(),
+        slosh::study::Axis::Values(omegas),
+    );
+    let file = slosh::study::StudyFile {
+        case: None,
+        window_scale: 1.0,
+        axes: Some(axes),
+        points: None,
+    };
+    let study = slosh::study::Study::new(file, s.case.clone()).unwrap();
+    let dir = scratch("study");
+    {
+        let folder = slosh::study::StudyFolder::open(&dir, &study).unwrap();
+        slosh::study::run_study(&study, &folder, false, &|_| &QuietSweep).unwrap();
+    }
+    let _reading = READERS.lock().unwrap_or_else(|e| e.into_inner());
+    let from_study = load_sweeps(&[dir.clone()], &s.case).unwrap();
+    let from_sweeps = load_sweeps(&s.dirs, &s.case).unwrap();
+    // The study's points are the sweeps' frequencies, computed the same way: K is equal exactly.
+    for f in [0.1, 0.7, 1.2] {
+        for theta in [3.0_f64, 4.5, 6.0] {
+            let (omega, theta) = (f * omega_1, theta.to_radians());
+            let k = from_study.table.per_radian(omega, theta);
+            assert!(k.is_some(), "ω = {omega} is inside the swept range");
+            assert_eq!(k, from_sweeps.table.per_radian(omega, theta));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
