@@ -390,7 +390,7 @@ fn a_study_over_roll_amplitudes_is_the_set_of_sweeps() {
         slosh::study::run_study(&study, &folder, false, &|_| &QuietSweep).unwrap();
     }
     let _reading = READERS.lock().unwrap_or_else(|e| e.into_inner());
-    let from_study = load_sweeps(&[dir.clone()], &s.case).unwrap();
+    let from_study = load_sweeps(std::slice::from_ref(&dir), &s.case).unwrap();
     let from_sweeps = load_sweeps(&s.dirs, &s.case).unwrap();
     // The study's points are the sweeps' frequencies, computed the same way: K is equal exactly.
     for f in [0.1, 0.7, 1.2] {
