@@ -118,6 +118,11 @@ enum Command {
         /// Recompute points that are already finished.
         #[arg(long)]
         force: bool,
+        /// Under MPI: seconds after which a rank whose heartbeat is silent is taken as lost (its
+        /// point is left unfinished, the study goes on; needs `mpirun --mca
+        /// orte_enable_recovery 1` with OpenMPI).
+        #[arg(long, default_value_t = 20.0)]
+        rank_timeout: Real,
     },
     /// Redraw every figure of a sweep folder from its results, without recomputing.
     Report {
@@ -260,8 +265,14 @@ fn run_cli(cli: Cli) -> Result<()> {
     }
     // A study under MPI talks to the other ranks from this (the main) thread.
     #[cfg(feature = "mpi")]
-    if let Command::Study { study, out, force } = &cli.command {
-        return study_distributed(study, out, *force, cli.allow_large);
+    if let Command::Study {
+        study,
+        out,
+        force,
+        rank_timeout,
+    } = &cli.command
+    {
+        return study_distributed(study, out, *force, *rank_timeout, cli.allow_large);
     }
     // The command itself runs on a worker of the pool: its parallel loops then start on the
     // calling thread instead of handing every loop over to the pool and waiting for it.
@@ -311,7 +322,15 @@ fn dispatch(cli: Cli) -> Result<()> {
             allow_large,
         ),
         Command::Report { dir, reference } => report(&dir, reference.as_deref()),
-        Command::Study { study, out, force } => study_command(&study, &out, force, allow_large),
+        Command::Study {
+            study,
+            out,
+            force,
+            rank_timeout,
+        } => {
+            check_rank_timeout(rank_timeout)?;
+            study_command(&study, &out, force, allow_large)
+        }
         Command::Bench {
             sweep: true, csv, ..
         } => bench_sweep(csv.as_deref()),
@@ -791,22 +810,64 @@ fn finish_study(
     Ok(())
 }
 
+/// `--rank-timeout` must span several heartbeats (1 s each), or a rank alive but slow to write
+/// its heartbeat on a shared file system would be taken as lost.
+fn check_rank_timeout(seconds: Real) -> Result<()> {
+    if !(seconds.is_finite() && (3.0..=1e6).contains(&seconds)) {
+        bail!("--rank-timeout must be at least 3 seconds (three heartbeats), got {seconds}");
+    }
+    Ok(())
+}
+
 /// `slosh study` over the MPI ranks of `mpirun` (one rank: the one-process study).
 #[cfg(feature = "mpi")]
-fn study_distributed(path: &Path, out: &Path, force: bool, allow_large: bool) -> Result<()> {
+fn study_distributed(
+    path: &Path,
+    out: &Path,
+    force: bool,
+    rank_timeout: Real,
+    allow_large: bool,
+) -> Result<()> {
+    check_rank_timeout(rank_timeout)?;
     let universe = mpi::initialize().context("initialising MPI")?;
     let world = universe.world();
     let study = load_study(path, allow_large)?;
     let (overall, bars) = study_bars(&study);
     let started = Instant::now();
-    let outcome =
-        slosh::distributed::run_study_distributed(&world, &study, out, force, &|k| &bars[k]);
+    let outcome = slosh::distributed::run_study_distributed(
+        &world,
+        &study,
+        out,
+        force,
+        std::time::Duration::from_secs_f64(rank_timeout),
+        &|k| &bars[k],
+    );
     overall.finish_and_clear();
+    use mpi::topology::Communicator;
+    use slosh::distributed::RankOutcome;
+    let abandon = matches!(
+        outcome,
+        Err(slosh::study::StudyError::RanksLost(_)) | Ok(RankOutcome::Worker { abandon: true, .. })
+    );
+    if abandon {
+        // MPI cannot be finalized with a rank gone. Rank 0 ends the job (MPI_Abort: every rank
+        // has stopped or is lost, and every finished point is stored); a worker just exits.
+        match outcome {
+            Err(error) => {
+                eprintln!("error: {error}");
+                world.abort(1);
+            }
+            Ok(_) => {
+                std::mem::forget(universe);
+                std::process::exit(0);
+            }
+        }
+    }
     match outcome? {
-        slosh::distributed::RankOutcome::Coordinator(outcome) => {
+        RankOutcome::Coordinator(outcome) => {
             finish_study(&study, out, &outcome, started.elapsed().as_secs_f64())
         }
-        slosh::distributed::RankOutcome::Worker { .. } => Ok(()),
+        RankOutcome::Worker { .. } => Ok(()),
     }
 }
 

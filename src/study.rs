@@ -92,6 +92,12 @@ pub enum StudyError {
     /// A group's sweep failed.
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// Ranks of a distributed study were lost; their points are unfinished, the others stored.
+    #[error("{0}; every other point is stored: run the same command again to finish the study")]
+    RanksLost(String),
+    /// Some points failed; the others are stored.
+    #[error("{0}; every other point is stored: run the same command again to finish the study")]
+    Unfinished(String),
     /// A file could not be read or written.
     #[error("{path}: {error}")]
     Io {

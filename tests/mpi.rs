@@ -65,7 +65,12 @@ fn folder_contents(dir: &Path) -> Vec<(String, String)> {
                 continue;
             }
             let name = path.strip_prefix(dir).unwrap().display().to_string();
-            if name.ends_with(".lock") || name.ends_with(".png") || name.ends_with(".svg") {
+            // The lock, the ranks' heartbeats and the figures' binary files are left out.
+            if name.ends_with(".lock")
+                || name.starts_with(".ranks")
+                || name.ends_with(".png")
+                || name.ends_with(".svg")
+            {
                 continue;
             }
             let text = std::fs::read_to_string(&path).unwrap();
@@ -144,38 +149,47 @@ fn stored_points(out: &Path) -> usize {
 }
 
 #[test]
-fn a_study_with_a_killed_rank_resumes_with_the_same_command() {
+fn a_killed_rank_leaves_only_its_point_unfinished_and_a_second_run_completes_it() {
     let dir = scratch("killed");
     let study = write_study(&dir);
     let out = dir.join("out");
-    let mut job = mpirun(&study, &out)
+    // OpenMPI ends the whole job when a rank dies unless recovery is enabled; rank 0 then
+    // notices the silent heartbeat (4 s here, the heartbeat is 1 s) and finishes the others.
+    let job = mpirun(&study, &out)
+        .args(["--rank-timeout", "4"])
+        .env("OMPI_MCA_orte_enable_recovery", "1")
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(Stdio::piped())
         .spawn()
         .unwrap();
+    // Kill worker rank 2 (its pid is in its heartbeat file) once it is computing.
+    let heartbeat = out.join(".ranks").join("2");
     let start = std::time::Instant::now();
-    while stored_points(&out) == 0 {
-        assert!(start.elapsed().as_secs() < 120, "no point was stored");
+    let pid = loop {
+        assert!(start.elapsed().as_secs() < 120, "rank 2 never started");
+        if let Ok(text) = std::fs::read_to_string(&heartbeat) {
+            if let Some(pid) = text.split_whitespace().nth(1) {
+                if stored_points(&out) >= 1 {
+                    break pid.to_string();
+                }
+            }
+        }
         std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    // Kill one rank (a process running this study's binary on this folder) outright.
-    let ranks = Command::new("pgrep")
-        .args(["-f", &format!("study .* --out {}", out.display())])
-        .output()
-        .unwrap();
-    let pids: Vec<String> = String::from_utf8_lossy(&ranks.stdout)
-        .lines()
-        .map(str::to_string)
-        .collect();
-    let rank = pids.last().expect("the ranks are running");
-    Command::new("kill").args(["-9", rank]).status().unwrap();
-    job.wait().unwrap();
+    };
+    Command::new("kill").args(["-9", &pid]).status().unwrap();
+    let output = job.wait_with_output().unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("rank 2") && message.contains("lost"),
+        "{message}"
+    );
+    // Only the killed rank's point is missing (it may have been between points: then none).
     let stored = stored_points(&out);
     assert!(
-        stored < 6,
-        "the rank was killed after the study had finished"
+        stored >= 5,
+        "{stored} of 6 points stored: more than the killed rank's were lost"
     );
-    // Every stored result is whole: the same command completes the study.
+    // The same command completes the study.
     let resumed = mpirun(&study, &out).output().unwrap();
     assert!(
         resumed.status.success(),
@@ -185,7 +199,7 @@ fn a_study_with_a_killed_rank_resumes_with_the_same_command() {
     assert_eq!(stored_points(&out), 6);
     let printed = String::from_utf8_lossy(&resumed.stdout);
     assert!(
-        printed.contains(&format!("{} already done", stored)),
+        printed.contains(&format!("{stored} already done")),
         "{printed}"
     );
     let _ = std::fs::remove_dir_all(&dir);
