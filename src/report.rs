@@ -509,6 +509,42 @@ pub fn redraw_sweep(
 }
 
 /// Named curves against one x axis, with vertical marks, the y axis from zero (or below).
+/// A cartesian chart on `area` with its caption, margins and labelled mesh drawn: the frame
+/// shared by the curve and map figures.
+fn framed_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    labels: (&str, &str),
+    x: (Real, Real),
+    y: (Real, Real),
+) -> Result<
+    ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 20))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(labels.0)
+        .y_desc(labels.1)
+        .label_style((FONT, 15))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(chart)
+}
+
 struct Curves<'a> {
     title: &'a str,
     labels: (&'a str, &'a str),
@@ -541,20 +577,7 @@ impl Figure for Curves<'_> {
         let points = || self.curves.iter().flat_map(|(_, c)| c.iter());
         let (x0, x1) = range_of(points().map(|p| p.0));
         let (y0, y1) = range_of(points().map(|p| p.1).chain(std::iter::once(0.0)));
-        let mut chart = ChartBuilder::on(area)
-            .caption(self.title, (FONT, 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc(self.labels.0)
-            .y_desc(self.labels.1)
-            .label_style((FONT, 15))
-            .draw()
-            .map_err(|e| e.to_string())?;
+        let mut chart = framed_chart(area, self.title, self.labels, (x0, x1), (y0, y1))?;
         for (k, (label, x)) in self.marks.iter().enumerate() {
             if *x > x0 && *x < x1 {
                 chart
@@ -694,20 +717,7 @@ impl Figure for Map<'_> {
         let y_edges = cell_edges(&mut ys);
         let (x0, x1) = (x_edges[0].0, x_edges[x_edges.len() - 1].1);
         let (y0, y1) = (y_edges[0].0, y_edges[y_edges.len() - 1].1);
-        let mut chart = ChartBuilder::on(area)
-            .caption(self.title, (FONT, 20))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc(self.labels.0)
-            .y_desc(self.labels.1)
-            .label_style((FONT, 15))
-            .draw()
-            .map_err(|e| e.to_string())?;
+        let mut chart = framed_chart(area, self.title, self.labels, (x0, x1), (y0, y1))?;
         let (low, high) = self.range;
         let span = (high - low).max(1e-300);
         let cell = |c: &(Real, Real, Real)| {

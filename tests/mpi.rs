@@ -132,22 +132,6 @@ fn three_ranks_give_the_one_process_study() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Stored result files under the study's groups.
-fn stored_points(out: &Path) -> usize {
-    let Ok(groups) = std::fs::read_dir(out.join("groups")) else {
-        return 0;
-    };
-    groups
-        .flatten()
-        .filter_map(|g| std::fs::read_dir(g.path().join("runs")).ok())
-        .flat_map(|runs| runs.flatten())
-        .filter(|f| {
-            let name = f.file_name().to_string_lossy().into_owned();
-            name.starts_with("omega_") && name.ends_with(".toml")
-        })
-        .count()
-}
-
 #[test]
 fn a_killed_rank_leaves_only_its_point_unfinished_and_a_second_run_completes_it() {
     let dir = scratch("killed");
@@ -169,7 +153,7 @@ fn a_killed_rank_leaves_only_its_point_unfinished_and_a_second_run_completes_it(
         assert!(start.elapsed().as_secs() < 120, "rank 2 never started");
         if let Ok(text) = std::fs::read_to_string(&heartbeat) {
             if let Some(pid) = text.split_whitespace().nth(1) {
-                if stored_points(&out) >= 1 {
+                if common::stored_study_points(&out) >= 1 {
                     break pid.to_string();
                 }
             }
@@ -184,7 +168,7 @@ fn a_killed_rank_leaves_only_its_point_unfinished_and_a_second_run_completes_it(
         "{message}"
     );
     // Only the killed rank's point is missing (it may have been between points: then none).
-    let stored = stored_points(&out);
+    let stored = common::stored_study_points(&out);
     assert!(
         stored >= 5,
         "{stored} of 6 points stored: more than the killed rank's were lost"
@@ -196,7 +180,7 @@ fn a_killed_rank_leaves_only_its_point_unfinished_and_a_second_run_completes_it(
         "{}",
         String::from_utf8_lossy(&resumed.stderr)
     );
-    assert_eq!(stored_points(&out), 6);
+    assert_eq!(common::stored_study_points(&out), 6);
     let printed = String::from_utf8_lossy(&resumed.stdout);
     assert!(
         printed.contains(&format!("{stored} already done")),

@@ -34,22 +34,6 @@ fn quiet(_: usize) -> &'static dyn SweepObserver {
     &QuietSweep
 }
 
-/// The result files written so far under a study folder's groups.
-fn finished_points(out: &Path) -> usize {
-    let Ok(groups) = std::fs::read_dir(out.join("groups")) else {
-        return 0;
-    };
-    groups
-        .flatten()
-        .filter_map(|g| std::fs::read_dir(g.path().join("runs")).ok())
-        .flat_map(|runs| runs.flatten())
-        .filter(|f| {
-            let name = f.file_name().to_string_lossy().into_owned();
-            name.starts_with("omega_") && name.ends_with(".toml")
-        })
-        .count()
-}
-
 #[test]
 fn a_grid_study_equals_the_runs_of_its_points_and_resumes() {
     let dir = scratch("grid");
@@ -73,13 +57,13 @@ fn a_grid_study_equals_the_runs_of_its_points_and_resumes() {
         .spawn()
         .unwrap();
     let start = std::time::Instant::now();
-    while finished_points(&out) == 0 {
+    while common::stored_study_points(&out) == 0 {
         assert!(start.elapsed().as_secs() < 120, "no point finished");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let done = finished_points(&out);
+    let done = common::stored_study_points(&out);
     assert!(done < 6, "killed too late to test the resume");
     // Resumed with the same study: only the missing points are computed.
     let folder = StudyFolder::open(&out, &study).unwrap();

@@ -44,3 +44,19 @@ pub fn slosh_ok(args: &[&str]) -> String {
     );
     String::from_utf8(out.stdout).expect("UTF-8 output")
 }
+
+/// The result files stored so far under a study folder's groups (`groups/*/runs/omega_*.toml`).
+pub fn stored_study_points(out: &std::path::Path) -> usize {
+    let Ok(groups) = std::fs::read_dir(out.join("groups")) else {
+        return 0;
+    };
+    groups
+        .flatten()
+        .filter_map(|g| std::fs::read_dir(g.path().join("runs")).ok())
+        .flat_map(|runs| runs.flatten())
+        .filter(|f| {
+            let name = f.file_name().to_string_lossy().into_owned();
+            name.starts_with("omega_") && name.ends_with(".toml")
+        })
+        .count()
+}
