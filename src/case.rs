@@ -155,6 +155,12 @@ pub struct SphSection {
     /// Where the boundary particles sit (see `BoundaryPlacement`).
     #[serde(default)]
     pub boundary_placement: BoundaryPlacement,
+    /// The wall model (see `WallKind`): `"repulsive"` (the default, the paper's eqs. 9-11) or
+    /// `"dummy"` (layers of dummy particles after Adami, Hu & Adams 2012, J. Comput. Phys.
+    /// 231, 7057-7075; also spelled `"adami2012"`). Left out of the TOML when it is the
+    /// default, so that the existing cases keep their text and fingerprint.
+    #[serde(default, skip_serializing_if = "WallKind::is_repulsive")]
+    pub walls: WallKind,
     /// Time integration scheme (see `Integrator`).
     #[serde(default)]
     pub integrator: Integrator,
@@ -176,6 +182,41 @@ pub enum BoundaryPlacement {
     Offset,
     /// On the walls, as in the paper: the liquid keeps a gap δ from every wall.
     OnWall,
+}
+
+/// The wall model of a case (`sph.walls`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallKind {
+    /// The paper's walls (eqs. 9-11, Monaghan & Kos 1999): one row of boundary particles on
+    /// each wall repelling the liquid along its normal, outside the continuity and momentum
+    /// sums; `boundary_spacing`, `boundary_force_coefficient` and `boundary_placement` set it.
+    #[default]
+    Repulsive,
+    /// Dummy particles after Adami, Hu & Adams 2012: layers of wall particles on the fluid's
+    /// lattice (spacing dp) filling the kernel support behind every wall, corners included,
+    /// with the pressure extrapolated from the liquid (their eq. 27) including the tank's
+    /// acceleration. They take part in the continuity and momentum sums; the liquid fills the
+    /// tank as drawn, dp/2 from the walls. `boundary_spacing`, `boundary_force_coefficient`
+    /// and the "offset" placement do not apply to them (`boundary_placement = "on-wall"`,
+    /// which asks for the paper's gap, is refused).
+    #[serde(alias = "adami2012")]
+    Dummy,
+}
+
+impl WallKind {
+    /// The case-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            WallKind::Repulsive => "repulsive",
+            WallKind::Dummy => "dummy",
+        }
+    }
+
+    /// Whether this is the default, the paper's repulsive walls.
+    pub fn is_repulsive(&self) -> bool {
+        *self == WallKind::Repulsive
+    }
 }
 
 /// How the particles are advanced in time.
@@ -478,6 +519,18 @@ impl Case {
                 ),
             ));
         }
+        match s.walls {
+            WallKind::Repulsive => self.validate_repulsive_load()?,
+            WallKind::Dummy => {
+                if s.boundary_placement == BoundaryPlacement::OnWall {
+                    return Err(CaseError::Invalid {
+                        field: "sph.boundary_placement",
+                        value: "\"on-wall\"".into(),
+                        allowed: "must not be \"on-wall\" with sph.walls = \"dummy\": the dummy particles fill the kernel support behind the walls and the liquid fills the tank as drawn, without the repulsive walls' gap".into(),
+                    });
+                }
+            }
+        }
         // The walls repel up to 2h from each side: a narrower tank has no interior left.
         if t.breadth < 10.0 * s.particle_spacing {
             return Err(invalid(
@@ -657,6 +710,50 @@ impl Case {
                     "its largest angle {table_roll:.3}° with the heel and harmonic roll makes {total:.3}°: the total roll must stay below {MAX_ROLL_DEG} degrees"
                 ),
             });
+        }
+        Ok(())
+    }
+
+    /// The deepest still liquid of the case (m): the layer's depth, or the highest top of its
+    /// rectangles (`liquid.regions`), plus, in a heeled tank, the rise of the level at the low
+    /// wall (B/2)·tan θ0.
+    pub fn deepest_still_liquid(&self) -> Real {
+        let layer = match &self.liquid.regions {
+            Some(regions) => regions.iter().map(|r| r[3]).fold(0.0, Real::max),
+            None => self.liquid.depth,
+        };
+        layer + 0.5 * self.tank.breadth * self.motion.heel_deg.to_radians().abs().tan()
+    }
+
+    /// The deepest still liquid (m) one row of repulsive boundary particles can carry: at the
+    /// plateau of eq. (9), F_b = 2/3, the repulsion on a particle of the bottom row is
+    /// (f/h)·(2/3) per unit of the tangential weights of eq. (11), which sum to one along a
+    /// wall; it carries the weight of its column, g·depth/dp per unit mass, up to
+    /// depth = (2/3)·f·dp/(g·h), f = coefficient·c_s². (The second row, beyond 2h/dp − 1 ≈ 1.6
+    /// spacings, feels a little; at the plateau the profile's slope is zero, so a load at the
+    /// limit has no stiffness left to hold it.)
+    pub fn repulsive_depth_limit(&self) -> Real {
+        let s = &self.sph;
+        let f = s.boundary_force_coefficient * s.sound_speed * s.sound_speed;
+        2.0 / 3.0 * f * s.particle_spacing / (crate::GRAVITY * self.smoothing_length())
+    }
+
+    /// The repulsive walls must carry the hydrostatic load of the deepest still liquid
+    /// (`repulsive_depth_limit`); beyond it the bottom row is pushed through the wall (the set-up
+    /// used to cap its standoff at the plateau silently).
+    fn validate_repulsive_load(&self) -> Result<(), CaseError> {
+        let (deepest, limit) = (self.deepest_still_liquid(), self.repulsive_depth_limit());
+        if deepest > limit {
+            return Err(invalid(
+                "liquid.depth",
+                deepest,
+                format!(
+                    "the still liquid {deepest:.4} m deep (the deepest point, heel and regions included) is deeper than the repulsive walls of eq. (9) can hold: one row carries at most (2/3)·f·dp/(g·h) = {limit:.4} m with f = sph.boundary_force_coefficient·c_s² = {:.4} m²/s², dp = {} m, h = {:.5} m; raise sph.sound_speed or sph.boundary_force_coefficient, or use sph.walls = \"dummy\"",
+                    self.sph.boundary_force_coefficient * self.sph.sound_speed.powi(2),
+                    self.sph.particle_spacing,
+                    self.smoothing_length()
+                ),
+            ));
         }
         Ok(())
     }

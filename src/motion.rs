@@ -219,6 +219,33 @@ impl MotionTable {
         let velocity = [0, 1, 2].map(|i| (b[i] - a[i]) / (t1 - t0));
         (position, velocity)
     }
+
+    /// Acceleration (ẍ, ÿ, θ̈) at time `t`: the table's velocity is piecewise constant, so this
+    /// is a centred difference, the slope of the velocity interpolated linearly between the
+    /// midpoints of the segments around t (zero outside the table and on its end segments'
+    /// outer halves).
+    pub fn acceleration(&self, t: Real) -> [Real; 3] {
+        let n = self.times.len();
+        if n < 3 || t <= self.times[0] || t >= self.times[n - 1] {
+            return [0.0; 3];
+        }
+        let at = |k: usize| [self.x[k], self.y[k], self.angle[k]];
+        let mid = |k: usize| 0.5 * (self.times[k - 1] + self.times[k]);
+        let slope = |k: usize| {
+            let (a, b) = (at(k - 1), at(k));
+            let dt = self.times[k] - self.times[k - 1];
+            [0, 1, 2].map(|i| (b[i] - a[i]) / dt)
+        };
+        // Segment k runs from times[k-1] to times[k]; the midpoints around t bracket it.
+        let k = self.times.partition_point(|&s| s <= t).clamp(1, n - 1);
+        let (first, second) = if t < mid(k) { (k - 1, k) } else { (k, k + 1) };
+        if first < 1 || second > n - 1 {
+            return [0.0; 3];
+        }
+        let (v0, v1) = (slope(first), slope(second));
+        let span = mid(second) - mid(first);
+        [0, 1, 2].map(|i| (v1[i] - v0[i]) / span)
+    }
 }
 
 /// The prescribed motion: a static heel θ0 plus harmonic components (roll, sway, heave, each
@@ -265,6 +292,54 @@ impl TankMotion {
                 0.5 * PI / self.ramp_duration * phase.sin(),
             )
         }
+    }
+
+    /// Ramp factor's second derivative s''(t).
+    fn ramp_curvature(&self, t: Real) -> Real {
+        if t <= 0.0 || t >= self.ramp_duration {
+            0.0
+        } else {
+            let rate = PI / self.ramp_duration;
+            0.5 * rate * rate * (rate * t).cos()
+        }
+    }
+
+    /// The rigid motion's accelerations at time `t` (s): the roll axis' (ẍ, ÿ) (m/s²) and the
+    /// angular acceleration θ̈ (rad/s²). Analytic for the ramped harmonic components
+    /// (d²/dt² of a·s(t)·sin(ωt + φ) = a(s'' sin + 2 s' ω cos − s ω² sin)); for a table, the
+    /// centred difference of its velocity (`MotionTable::acceleration`). Zero for t ≤ 0, where
+    /// the tank is still.
+    pub fn acceleration(&self, t: Real) -> ([Real; 2], Real) {
+        let (mut axis, mut angular) = ([0.0; 2], 0.0);
+        if t <= 0.0 {
+            return (axis, angular);
+        }
+        let (s, ds, dds) = if self.ramp_duration > 0.0 {
+            let (s, ds) = self.ramp(t);
+            (s, ds, self.ramp_curvature(t))
+        } else {
+            (1.0, 0.0, 0.0)
+        };
+        for c in &self.components {
+            if c.omega == 0.0 || c.amplitude == 0.0 {
+                continue;
+            }
+            let (sin, cos) = (c.omega * t + c.phase).sin_cos();
+            let value =
+                c.amplitude * (dds * sin + 2.0 * ds * c.omega * cos - s * c.omega * c.omega * sin);
+            match c.dof {
+                Dof::Roll => angular += value,
+                Dof::Sway => axis[0] += value,
+                Dof::Heave => axis[1] += value,
+            }
+        }
+        if let Some(table) = &self.table {
+            let a = table.acceleration(t);
+            axis[0] += a[0];
+            axis[1] += a[1];
+            angular += a[2];
+        }
+        (axis, angular)
     }
 
     /// Pose at time `t` (s), with exact (analytic) velocities for the harmonic part. Before the
@@ -358,6 +433,54 @@ mod tests {
                 let fd = (b.offset[i] - a.offset[i]) / (2.0 * step);
                 assert!((fd - p.velocity[i]).abs() < 1e-8, "t = {t}, axis {i}");
             }
+        }
+    }
+
+    #[test]
+    fn accelerations_are_the_derivatives_of_the_velocities() {
+        let motion = mixed();
+        let step = 1e-6;
+        for k in 1..400 {
+            // Off the ramp's end (t = 2), where the second derivative jumps.
+            let t = k as Real * 0.01 + 0.003;
+            let (a, b) = (motion.pose(t - step), motion.pose(t + step));
+            let (axis, angular) = motion.acceleration(t);
+            // Central difference error ~ step²·x'''' ≈ 1e-12·(ω⁴ a ≈ 16): 1e-6 is ample
+            // beside the rounding of velocities ~1 over 2e-6 (1e-10).
+            let fd = (b.angular_velocity - a.angular_velocity) / (2.0 * step);
+            assert!((fd - angular).abs() < 1e-6, "t = {t}: {fd} vs {angular}");
+            for (i, exact) in axis.into_iter().enumerate() {
+                let fd = (b.velocity[i] - a.velocity[i]) / (2.0 * step);
+                assert!((fd - exact).abs() < 1e-6, "t = {t}, axis {i}");
+            }
+        }
+        // A table sampled from the same motion gives the same accelerations to its
+        // discretisation: a centred difference over 1 ms errs by ~(1 ms)²·x''''/6 ≈ 3e-6.
+        let mut table = MotionTable::default();
+        for k in 0..=6000 {
+            let t = k as Real * 1e-3;
+            let p = motion.pose(t);
+            table.times.push(t);
+            table.x.push(p.offset[0]);
+            table.y.push(p.offset[1]);
+            table.angle.push(p.angle - motion.heel);
+        }
+        let tabulated = TankMotion {
+            table: Some(table),
+            ..TankMotion::default()
+        };
+        for k in 1..500 {
+            let t = k as Real * 0.0101 + 0.0003;
+            if (t - 2.0).abs() < 0.005 {
+                // The ramp ends at t = 2, where the exact second derivative jumps.
+                continue;
+            }
+            let (exact, angular) = motion.acceleration(t);
+            let (from_table, table_angular) = tabulated.acceleration(t);
+            // Linear interpolation of the position gives a midpoint-slope error ~dt²x'''/24,
+            // whose centred difference adds ~dt·x''''/12 ≈ 2e-3 (x'''' ≈ ω⁴ a ≈ 16 for the sway).
+            assert!((angular - table_angular).abs() < 1e-2, "t = {t}");
+            assert!((exact[0] - from_table[0]).abs() < 1e-2, "t = {t}");
         }
     }
 

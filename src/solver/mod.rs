@@ -40,6 +40,7 @@ macro_rules! with_wall_model {
     ($walls:expr, $model:ident => $body:expr) => {
         match $walls {
             Walls::Repulsive($model) => $body,
+            Walls::Dummy($model) => $body,
         }
     };
 }

@@ -2,7 +2,7 @@
 //! wall standoff and offset), apart from the stepping.
 
 use super::{Clock, Constants, Simulation, SKIN};
-use crate::case::{self, BoundaryPlacement, Case};
+use crate::case::{self, BoundaryPlacement, Case, WallKind};
 use crate::geometry::TankShape;
 use crate::integrators::{Leapfrog, PredictorCorrector, Scheme};
 use crate::motion::{Pose, TankMotion};
@@ -13,6 +13,7 @@ use crate::sph::particles::FluidParticles;
 use crate::sph::rates::FluidPhysics;
 use crate::sph::time_step::TimeStepLimits;
 use crate::sph::viscosity::ArtificialViscosity;
+use crate::walls::adami2012::DummyWalls;
 use crate::walls::repulsive::{profile_distance, RepulsiveWalls};
 use crate::walls::{TankInstant, WallModel, WallSetup, Walls};
 use crate::{Real, GRAVITY};
@@ -40,20 +41,25 @@ impl Simulation {
         let tank = case.tank_shape();
         let wall_rectangle = boundary_tank(case);
         let skin = SKIN * h;
-        let walls = Walls::Repulsive(RepulsiveWalls::for_tank(
-            &WallSetup {
-                tank,
-                wall_rectangle,
-                open_top: case.tank.open_top,
-                wall_spacing: case.sph.boundary_spacing,
-                particle_spacing: case.sph.particle_spacing,
-                smoothing_length: h,
-                support_radius: kernel.support_radius(),
-                sound_speed: case.sph.sound_speed,
-                skin,
-            },
-            case.sph.boundary_force_coefficient,
-        ));
+        let physics = FluidPhysics::new(kernel, eos, viscosity);
+        let setup = WallSetup {
+            tank,
+            wall_rectangle,
+            open_top: case.tank.open_top,
+            wall_spacing: case.sph.boundary_spacing,
+            particle_spacing: case.sph.particle_spacing,
+            smoothing_length: h,
+            support_radius: kernel.support_radius(),
+            sound_speed: case.sph.sound_speed,
+            skin,
+        };
+        let walls = match case.sph.walls {
+            WallKind::Repulsive => Walls::Repulsive(RepulsiveWalls::for_tank(
+                &setup,
+                case.sph.boundary_force_coefficient,
+            )),
+            WallKind::Dummy => Walls::Dummy(DummyWalls::for_tank(&setup, &physics)),
+        };
         let fluid = initial_lattice(case, &eos);
         let n = fluid.len();
         let integrator = match case.sph.integrator {
@@ -73,7 +79,7 @@ impl Simulation {
                 motion: TankMotion::of_case(case),
             },
             constants: Constants {
-                physics: FluidPhysics::new(kernel, eos, viscosity),
+                physics,
                 gravity_step: TimeStepLimits::gravity_limit(h),
                 acoustic_step: TimeStepLimits::acoustic_limit(
                     case.sph.time_step_factor(),
@@ -119,6 +125,10 @@ pub fn wall_gap(case: &Case) -> Real {
 /// How far outside the tank's walls the boundary particles sit (m): the wall gap with the
 /// offset placement, zero on the walls (the paper's).
 pub fn boundary_offset(case: &Case) -> Real {
+    if case.sph.walls == WallKind::Dummy {
+        // The dummy particles lie behind the drawn walls; the rectangle is the tank's.
+        return 0.0;
+    }
     match case.sph.boundary_placement {
         BoundaryPlacement::Offset => wall_gap(case).max(0.0),
         BoundaryPlacement::OnWall => 0.0,
@@ -127,6 +137,10 @@ pub fn boundary_offset(case: &Case) -> Real {
 
 /// Distance (m) from the tank's walls to the centres of the liquid's outer particles at rest.
 fn fluid_inset(case: &Case) -> Real {
+    if case.sph.walls == WallKind::Dummy {
+        // The liquid fills the drawn tank: its lattice continues the dummy particles' one.
+        return 0.5 * case.sph.particle_spacing;
+    }
     wall_standoff(case) - boundary_offset(case)
 }
 

@@ -2,13 +2,14 @@
 //! tank, moves them with it, adds its part to the fluid's rates, and reports the reactions
 //! from which the loads (eq. 12) and the wall probes are computed.
 //!
-//! The one model today is the paper's repulsive boundary particles (eqs. 9-11,
-//! `repulsive::RepulsiveWalls`). A model whose wall particles take part in the continuity and
-//! momentum sums with their own pressure (e.g. the dummy particles of Adami et al. 2012) plugs
-//! in through the same trait: `place` gives it the tank's motion (for the wall acceleration),
-//! `prepare_forces` the fluid pressures to extrapolate, `add_density_rate` and `add_forces` its
-//! terms, and it becomes one more variant of `Walls`.
+//! Two models: the paper's repulsive boundary particles (eqs. 9-11,
+//! `repulsive::RepulsiveWalls`), and the dummy particles of Adami, Hu & Adams 2012
+//! (`adami2012::DummyWalls`), whose wall particles take part in the continuity and momentum
+//! sums with their own pressure: `place` gives them the tank's motion (for the wall
+//! acceleration), `prepare_forces` the fluid pressures to extrapolate, `add_density_rate` and
+//! `add_forces` their terms.
 
+pub mod adami2012;
 pub mod pairs;
 pub mod particles;
 pub mod repulsive;
@@ -19,6 +20,7 @@ use crate::sph::kernel::CubicSpline;
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::Real;
+use adami2012::DummyWalls;
 use particles::BoundaryParticles;
 use repulsive::RepulsiveWalls;
 
@@ -121,40 +123,50 @@ pub trait WallModel: Sync {
 /// The wall model a case chose. Passes that loop over pairs match on it once and run
 /// monomorphised for the model (see `Simulation`'s `with_wall_model!`); the trait
 /// implementation below serves the rest.
+// One `Walls` per simulation: the variants' sizes do not matter, and boxing would put a
+// pointer chase in front of the pair loops' wall data.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Walls {
     /// Repulsive boundary particles, eqs. (9)-(11).
     Repulsive(RepulsiveWalls),
+    /// Dummy particles after Adami, Hu & Adams 2012 (`adami2012::DummyWalls`).
+    Dummy(DummyWalls),
 }
 
 impl WallModel for Walls {
     fn particles(&self) -> &BoundaryParticles {
         match self {
             Walls::Repulsive(walls) => walls.particles(),
+            Walls::Dummy(walls) => walls.particles(),
         }
     }
 
     fn place(&mut self, tank: &TankInstant<'_>) {
         match self {
             Walls::Repulsive(walls) => walls.place(tank),
+            Walls::Dummy(walls) => walls.place(tank),
         }
     }
 
     fn rebuild_pairs(&mut self, fluid: &FluidParticles) {
         match self {
             Walls::Repulsive(walls) => walls.rebuild_pairs(fluid),
+            Walls::Dummy(walls) => walls.rebuild_pairs(fluid),
         }
     }
 
     fn refresh_pairs(&mut self, fluid: &FluidParticles) {
         match self {
             Walls::Repulsive(walls) => walls.refresh_pairs(fluid),
+            Walls::Dummy(walls) => walls.refresh_pairs(fluid),
         }
     }
 
     fn prepare_forces(&mut self, fluid: &FluidSide<'_>) {
         match self {
             Walls::Repulsive(walls) => walls.prepare_forces(fluid),
+            Walls::Dummy(walls) => walls.prepare_forces(fluid),
         }
     }
 
@@ -162,6 +174,7 @@ impl WallModel for Walls {
     fn add_density_rate(&self, i: usize, fluid: &FluidParticles, density_rate: &mut Real) {
         match self {
             Walls::Repulsive(walls) => walls.add_density_rate(i, fluid, density_rate),
+            Walls::Dummy(walls) => walls.add_density_rate(i, fluid, density_rate),
         }
     }
 
@@ -169,18 +182,21 @@ impl WallModel for Walls {
     fn add_forces(&self, i: usize, fluid: &FluidSide<'_>, rates: &mut ParticleRates) {
         match self {
             Walls::Repulsive(walls) => walls.add_forces(i, fluid, rates),
+            Walls::Dummy(walls) => walls.add_forces(i, fluid, rates),
         }
     }
 
     fn time_step_limit(&self, nearest_wall: Real) -> Real {
         match self {
             Walls::Repulsive(walls) => walls.time_step_limit(nearest_wall),
+            Walls::Dummy(walls) => walls.time_step_limit(nearest_wall),
         }
     }
 
     fn forces_on_wall_particles(&self, fluid: &FluidParticles) -> Vec<[Real; 2]> {
         match self {
             Walls::Repulsive(walls) => walls.forces_on_wall_particles(fluid),
+            Walls::Dummy(walls) => walls.forces_on_wall_particles(fluid),
         }
     }
 
@@ -192,6 +208,7 @@ impl WallModel for Walls {
     ) -> Option<Real> {
         match self {
             Walls::Repulsive(walls) => walls.wall_pressure(fluid, kernel, tank_point),
+            Walls::Dummy(walls) => walls.wall_pressure(fluid, kernel, tank_point),
         }
     }
 }

@@ -1,0 +1,486 @@
+//! Dummy-particle walls after Adami, Hu & Adams 2012 ("A generalized wall boundary condition for
+//! smoothed particle hydrodynamics", J. Comput. Phys. 231, 7057-7075; equation numbers below
+//! are that paper's, as the published version numbers them).
+//!
+//! Layers of wall particles on a lattice of the fluid's spacing fill a band at least the kernel
+//! support 2h thick behind every wall, corners included, so that a fluid particle at a wall
+//! sees a complete kernel and there is no leak path. Before every force evaluation each wall
+//! particle w takes the pressure extrapolated from its fluid neighbours f (eq. 27),
+//!
+//!   p_w = [Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f r_wf W_wf] / Σ_f W_wf,   r_wf = r_w − r_f,
+//!
+//! with a_w the wall's own acceleration in the earth frame (the tank's rigid motion: the
+//! axis' acceleration, the tangential θ̈ × r and the centripetal −θ̇² r terms, from the
+//! motion's analytic derivatives, `TankMotion::acceleration`), and the density of that
+//! pressure by inverting the equation of state (eq. 28, the inverse of the Delorme paper's
+//! eq. 8). The wall particles then enter the Delorme paper's sums as fluid neighbours of
+//! volume dp² and mass m_w = ρ0·dp²: the continuity equation (eq. 4) with their rigid-body
+//! velocity v_w, the momentum equation (eq. 5) with their p_w, ρ_w, and the artificial
+//! viscosity (eqs. 6-7) with v_w as well. That last choice is the free-slip reading: Π acts
+//! only on pairs that approach (v·r < 0), so it damps the liquid's approach to the wall and
+//! leaves a slide along it nearly free; the no-slip velocity of eq. (22), ṽ_w = 2 v_w − v̂_w
+//! (v̂_w the Shepard average of the fluid velocities, eq. 23), is not used (the paper's liquid
+//! has no physical viscosity to make a no-slip wall meaningful).
+//!
+//! Every wall term is a pair force along r_iw, so the load on the tank is exactly the reaction
+//! of what the walls do to the liquid (action equals reaction): the force of wall particle a on
+//! fluid particle i is F_ia = −m_i m_a (p_i/ρ_i² + p_a/ρ_a² + Π_ia) ∇_i W_ia, and the moment about
+//! the roll axis, M = −Σ (r_a − axis) × F_ia (eq. 12 of the Delorme paper), is the same whether
+//! taken at r_a or r_i, the force being central.
+
+use super::pairs::WallPairs;
+use super::particles::BoundaryParticles;
+use super::{FluidSide, TankInstant, WallModel, WallSetup};
+use crate::geometry::TankShape;
+use crate::motion::Pose;
+use crate::sph::eos::Tait;
+use crate::sph::kernel::{CubicSpline, GradientTable};
+use crate::sph::loads::BoundaryReaction;
+use crate::sph::particles::FluidParticles;
+use crate::sph::rates::{FluidPhysics, ParticleRates};
+use crate::sph::viscosity::ArtificialViscosity;
+use crate::{Real, GRAVITY};
+
+/// The rigid motion of the tank at the current placement, for the wall velocities and the
+/// acceleration of eq. (27).
+#[derive(Debug, Clone, Copy, Default)]
+struct RigidMotion {
+    /// Earth position of the roll axis (m).
+    axis: [Real; 2],
+    /// θ̇ (rad/s).
+    angular_velocity: Real,
+    /// θ̈ (rad/s²).
+    angular_acceleration: Real,
+    /// Acceleration of the roll axis (m/s²).
+    axis_acceleration: [Real; 2],
+}
+
+impl RigidMotion {
+    /// Acceleration (m/s²) of the tank's material point at the earth point `p`:
+    /// a_axis + θ̈ e_z × r − θ̇² r, r = p − axis.
+    fn acceleration_at(&self, p: [Real; 2]) -> [Real; 2] {
+        let (rx, ry) = (p[0] - self.axis[0], p[1] - self.axis[1]);
+        let (alpha, omega2) = (self.angular_acceleration, self.angular_velocity.powi(2));
+        [
+            self.axis_acceleration[0] - alpha * ry - omega2 * rx,
+            self.axis_acceleration[1] + alpha * rx - omega2 * ry,
+        ]
+    }
+}
+
+/// Dummy wall particles after Adami et al. 2012 (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct DummyWalls {
+    particles: BoundaryParticles,
+    pairs: WallPairs,
+    /// Velocity of each wall particle, the tank's rigid motion at its position (m/s).
+    vx: Vec<Real>,
+    /// y velocity (m/s).
+    vy: Vec<Real>,
+    /// Extrapolated pressure of each wall particle (Pa), eq. (27).
+    pressure: Vec<Real>,
+    /// Its density from the pressure (kg/m³), eq. (28).
+    density: Vec<Real>,
+    /// p_w/ρ_w², the wall particle's pressure term in eq. (5).
+    pressure_term: Vec<Real>,
+    /// Scratch sums of eq. (27): Σ W, Σ p W, Σ ρ r_wf W (x, y).
+    sums: Vec<[Real; 4]>,
+    motion: RigidMotion,
+    /// The tank's pose at the current placement.
+    pose: Pose,
+    /// Mass of a wall particle, ρ0 times its lattice cell (kg/m).
+    mass: Real,
+    kernel: CubicSpline,
+    gradients: GradientTable,
+    eos: Tait,
+    viscosity: ArtificialViscosity,
+    /// The tank as drawn (wall probes read points on its walls).
+    tank: TankShape,
+    open_top: bool,
+    /// Fluid particle spacing dp (m): a probe point within dp/2 of a wall reads the wall.
+    particle_spacing: Real,
+}
+
+impl DummyWalls {
+    /// The dummy walls of `setup`'s tank as drawn (the wall rectangle is not used: the band lies
+    /// behind the drawn walls), with the fluid's kernel, equation of state and viscosity.
+    pub fn for_tank(setup: &WallSetup, physics: &FluidPhysics) -> Self {
+        let (particles, cell) = dummy_lattice(
+            &setup.tank,
+            setup.particle_spacing,
+            setup.support_radius,
+            setup.open_top,
+        );
+        let n = particles.len();
+        let eos = physics.eos;
+        Self {
+            pairs: WallPairs::new(setup.support_radius, setup.skin),
+            vx: vec![0.0; n],
+            vy: vec![0.0; n],
+            pressure: vec![0.0; n],
+            density: vec![eos.reference_density; n],
+            pressure_term: vec![0.0; n],
+            sums: vec![[0.0; 4]; n],
+            motion: RigidMotion::default(),
+            pose: Pose::UPRIGHT,
+            mass: eos.reference_density * cell,
+            kernel: physics.kernel,
+            gradients: physics.gradients.clone(),
+            eos,
+            viscosity: physics.viscosity,
+            tank: setup.tank,
+            open_top: setup.open_top,
+            particle_spacing: setup.particle_spacing,
+            particles,
+        }
+    }
+
+    /// Extrapolated pressure of every wall particle (Pa), eq. (27), from the last force pass.
+    pub fn pressures(&self) -> &[Real] {
+        &self.pressure
+    }
+
+    /// The pair term of wall particle a on the fluid particle `i`: the acceleration of i is
+    /// −coefficient·(x_i − x_a), so the force of a on i is −m_i·coefficient·(x_i − x_a).
+    /// Returns the coefficient and the distance vector; zero beyond 2h.
+    #[inline]
+    fn pair(&self, a: usize, i: &FluidPoint) -> (Real, Real, Real) {
+        let b = &self.particles;
+        let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
+        let r2 = dx * dx + dy * dy;
+        let grad = self.gradients.at(r2);
+        let v_dot_r = (i.vx - self.vx[a]) * dx + (i.vy - self.vy[a]) * dy;
+        let pi = self
+            .viscosity
+            .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
+        (
+            self.mass * (i.pressure_term + self.pressure_term[a] + pi) * grad,
+            dx,
+            dy,
+        )
+    }
+}
+
+/// What a wall pair needs of its fluid particle.
+#[derive(Debug, Clone, Copy)]
+struct FluidPoint {
+    /// Earth x (m).
+    x: Real,
+    /// Earth y (m).
+    y: Real,
+    /// The velocity of the viscosity term, x (m/s).
+    vx: Real,
+    /// y (m/s).
+    vy: Real,
+    /// ρ_i (kg/m³).
+    density: Real,
+    /// P_i/ρ_i² of eq. (5).
+    pressure_term: Real,
+}
+
+/// The dummy particles of `tank`: the lattice of the fluid (columns of B/round(B/dp), rows of
+/// H/round(H/dp), nodes at cell centres) continued outside the tank for as many layers as fill
+/// the support `support` behind each wall, corners included; no top band when `open_top`.
+/// Returns them with the area of one lattice cell (m²). Each particle's normal is its band's
+/// inward normal (corners: the diagonal).
+fn dummy_lattice(
+    tank: &TankShape,
+    dp: Real,
+    support: Real,
+    open_top: bool,
+) -> (BoundaryParticles, Real) {
+    let columns = (tank.breadth / dp).round().max(1.0) as i64;
+    let rows = (tank.height / dp).round().max(1.0) as i64;
+    let (dx, dy) = (tank.breadth / columns as Real, tank.height / rows as Real);
+    // Layers k = 0.. at (k + ½) cells behind the wall: L of them reach L cells, ≥ 2h.
+    let layers = (support / dx.min(dy) - 1e-9).ceil().max(1.0) as i64;
+    let top_layers = if open_top { 0 } else { layers };
+    let mut b = BoundaryParticles::default();
+    let (left, bottom) = (-0.5 * tank.breadth, tank.bottom_above_axis);
+    for j in -layers..rows + top_layers {
+        for i in -layers..columns + layers {
+            let inside_x = (0..columns).contains(&i);
+            let inside_y = (0..rows).contains(&j);
+            if inside_x && inside_y {
+                continue;
+            }
+            if open_top && j >= rows {
+                continue;
+            }
+            let nx = if i < 0 {
+                1.0
+            } else if i >= columns {
+                -1.0
+            } else {
+                0.0
+            };
+            let ny = if j < 0 {
+                1.0
+            } else if j >= rows {
+                -1.0
+            } else {
+                0.0
+            };
+            let norm = Real::hypot(nx, ny);
+            b.tank_x.push(left + (i as Real + 0.5) * dx);
+            b.tank_y.push(bottom + (j as Real + 0.5) * dy);
+            b.tank_nx.push(nx / norm);
+            b.tank_ny.push(ny / norm);
+            b.spacing.push(if ny != 0.0 { dx } else { dy });
+        }
+    }
+    let n = b.len();
+    b.x = vec![0.0; n];
+    b.y = vec![0.0; n];
+    b.nx = vec![0.0; n];
+    b.ny = vec![0.0; n];
+    b.place(&Pose::UPRIGHT);
+    (b, dx * dy)
+}
+
+impl WallModel for DummyWalls {
+    fn particles(&self) -> &BoundaryParticles {
+        &self.particles
+    }
+
+    /// Moves the particles with the tank and sets their rigid-body velocities
+    /// v_w = v_axis + θ̇ e_z × (r_w − axis), and the motion's accelerations for eq. (27).
+    fn place(&mut self, tank: &TankInstant<'_>) {
+        let pose = tank.pose;
+        self.pose = pose;
+        self.particles.place(&pose);
+        let (axis_acceleration, angular_acceleration) = tank.motion.acceleration(tank.time);
+        self.motion = RigidMotion {
+            axis: pose.offset,
+            angular_velocity: pose.angular_velocity,
+            angular_acceleration,
+            axis_acceleration,
+        };
+        let b = &self.particles;
+        for a in 0..b.len() {
+            let (rx, ry) = (b.x[a] - pose.offset[0], b.y[a] - pose.offset[1]);
+            self.vx[a] = pose.velocity[0] - pose.angular_velocity * ry;
+            self.vy[a] = pose.velocity[1] + pose.angular_velocity * rx;
+        }
+    }
+
+    fn rebuild_pairs(&mut self, fluid: &FluidParticles) {
+        self.pairs.rebuild(fluid, &self.particles);
+    }
+
+    fn refresh_pairs(&mut self, fluid: &FluidParticles) {
+        self.pairs.refresh(fluid, &self.particles);
+    }
+
+    /// The wall pressures of eq. (27) with the fluid pressures just computed, and their
+    /// densities (eq. 28): one pass over the fluid–wall pairs in a fixed order.
+    fn prepare_forces(&mut self, fluid: &FluidSide<'_>) {
+        let f = fluid.particles;
+        for s in &mut self.sums {
+            *s = [0.0; 4];
+        }
+        let b = &self.particles;
+        for i in 0..f.len() {
+            for &a in self.pairs.of(i) {
+                let a = a as usize;
+                let (rx, ry) = (b.x[a] - f.x[i], b.y[a] - f.y[i]);
+                let w = self.kernel.value((rx * rx + ry * ry).sqrt());
+                if w == 0.0 {
+                    continue;
+                }
+                let s = &mut self.sums[a];
+                s[0] += w;
+                s[1] += f.pressure[i] * w;
+                s[2] += f.density[i] * rx * w;
+                s[3] += f.density[i] * ry * w;
+            }
+        }
+        for a in 0..b.len() {
+            let [weight, pressure, rho_rx, rho_ry] = self.sums[a];
+            let p = if weight > 0.0 {
+                let [ax, ay] = self.motion.acceleration_at([b.x[a], b.y[a]]);
+                // (g − a_w)·Σ ρ_f r_wf W_wf with g = (0, −g).
+                (pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight
+            } else {
+                0.0
+            };
+            // The inverse of eq. (8) needs p > −B; a wall particle under a free surface that
+            // far in tension would be a broken state, not a pressure.
+            let p = p.max(-0.9 * self.eos.stiffness());
+            let rho = self.eos.density(p);
+            self.pressure[a] = p;
+            self.density[a] = rho;
+            self.pressure_term[a] = p / (rho * rho);
+        }
+    }
+
+    /// The wall particles' part of eq. (4): Σ_w m_w (v_i − v_w)·∇_i W_iw.
+    #[inline]
+    fn add_density_rate(&self, i: usize, fluid: &FluidParticles, density_rate: &mut Real) {
+        let b = &self.particles;
+        let (xi, yi, vxi, vyi) = (fluid.x[i], fluid.y[i], fluid.vx[i], fluid.vy[i]);
+        let mut rate = 0.0;
+        for &a in self.pairs.of(i) {
+            let a = a as usize;
+            let (dx, dy) = (xi - b.x[a], yi - b.y[a]);
+            let grad = self.gradients.at(dx * dx + dy * dy);
+            rate += ((vxi - self.vx[a]) * dx + (vyi - self.vy[a]) * dy) * grad;
+        }
+        *density_rate += self.mass * rate;
+    }
+
+    /// The wall particles' part of eq. (5) as fluid neighbours with p_w, ρ_w (eq. 27-28), with
+    /// the reaction of every pair for the loads (eq. 12).
+    #[inline]
+    fn add_forces(&self, i: usize, fluid: &FluidSide<'_>, out: &mut ParticleRates) {
+        let f = fluid.particles;
+        let b = &self.particles;
+        let [vx, vy] = fluid.velocities;
+        let point = FluidPoint {
+            x: f.x[i],
+            y: f.y[i],
+            vx: vx[i],
+            vy: vy[i],
+            density: f.density[i],
+            pressure_term: fluid.pressure_term[i],
+        };
+        let m_i = f.mass[i];
+        let (mut ax, mut ay) = (out.ax, out.ay);
+        let mut reaction = BoundaryReaction::default();
+        let mut nearest_wall = Real::INFINITY;
+        for &a in self.pairs.of(i) {
+            let a = a as usize;
+            let (coefficient, dx, dy) = self.pair(a, &point);
+            if coefficient == 0.0 {
+                continue;
+            }
+            ax -= coefficient * dx;
+            ay -= coefficient * dy;
+            let (fx, fy) = (-m_i * coefficient * dx, -m_i * coefficient * dy);
+            reaction.force_x += fx;
+            reaction.force_y += fy;
+            reaction.moment += b.x[a] * fy - b.y[a] * fx;
+            nearest_wall = nearest_wall.min((dx * dx + dy * dy).sqrt());
+        }
+        out.ax = ax;
+        out.ay = ay;
+        out.reaction = reaction;
+        out.nearest_wall = nearest_wall;
+    }
+
+    /// No wall criterion: the wall terms are pair terms of the same kernel, bounded by the
+    /// acoustic criterion Δt_2 like the fluid's own.
+    fn time_step_limit(&self, _nearest_wall: Real) -> Real {
+        Real::INFINITY
+    }
+
+    /// The reactions of the pair forces of eq. (5) on each wall particle (those eq. 12 sums),
+    /// with the fluid's own velocities in the viscosity and the wall pressures of the last
+    /// force pass.
+    fn forces_on_wall_particles(&self, fluid: &FluidParticles) -> Vec<[Real; 2]> {
+        let mut forces = vec![[0.0; 2]; self.particles.len()];
+        if !self.pairs.is_built() {
+            return forces;
+        }
+        let f = fluid;
+        for i in 0..f.len() {
+            let rho_i = f.density[i];
+            let point = FluidPoint {
+                x: f.x[i],
+                y: f.y[i],
+                vx: f.vx[i],
+                vy: f.vy[i],
+                density: rho_i,
+                pressure_term: f.pressure[i] / (rho_i * rho_i),
+            };
+            for &a in self.pairs.of(i) {
+                let a = a as usize;
+                let (coefficient, dx, dy) = self.pair(a, &point);
+                // The wall feels the opposite of its force on i, −m_i·coefficient·r_ia.
+                forces[a][0] += f.mass[i] * coefficient * dx;
+                forces[a][1] += f.mass[i] * coefficient * dy;
+            }
+        }
+        forces
+    }
+
+    /// On a wall (within dp/2 of it): the extrapolated wall pressure of eq. (27) evaluated at
+    /// the probe point itself on the wall, from the fluid particles within 2h of it and the
+    /// tank's acceleration there: what a flush sensor reads, the wall particles' pressure field
+    /// at the wall face. None off the walls, or with no fluid particle within 2h (dry).
+    fn wall_pressure(
+        &self,
+        fluid: &FluidParticles,
+        kernel: &CubicSpline,
+        tank_point: [Real; 2],
+    ) -> Option<Real> {
+        let tank = &self.tank;
+        let [x, y] = tank_point;
+        let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
+        let (bottom, top) = (tank.bottom_above_axis, tank.bottom_above_axis + tank.height);
+        let top_distance = if self.open_top {
+            Real::INFINITY
+        } else {
+            top - y
+        };
+        let nearest = [x - left, right - x, y - bottom, top_distance]
+            .into_iter()
+            .map(Real::abs)
+            .fold(Real::INFINITY, Real::min);
+        if nearest > 0.5 * self.particle_spacing || !self.pairs.is_built() {
+            return None;
+        }
+        let point = self.pose.to_earth(tank_point);
+        let [ax, ay] = self.motion.acceleration_at(point);
+        let support = kernel.support_radius();
+        let (mut weight, mut pressure, mut rho_rx, mut rho_ry) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..fluid.len() {
+            let (rx, ry) = (point[0] - fluid.x[i], point[1] - fluid.y[i]);
+            let r = (rx * rx + ry * ry).sqrt();
+            if r >= support {
+                continue;
+            }
+            let w = kernel.value(r);
+            weight += w;
+            pressure += fluid.pressure[i] * w;
+            rho_rx += fluid.density[i] * rx * w;
+            rho_ry += fluid.density[i] * ry * w;
+        }
+        (weight > 0.0).then(|| (pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_band_fills_the_support_behind_every_wall_and_the_corners() {
+        let tank = TankShape {
+            breadth: 0.2,
+            height: 0.1,
+            bottom_above_axis: 0.05,
+        };
+        let (dp, support) = (0.01, 0.026);
+        let (b, cell) = dummy_lattice(&tank, dp, support, false);
+        // 3 layers (3 dp ≥ 2h = 2.6 dp): a (20 + 6) × (10 + 6) grid less the 20 × 10 interior.
+        assert_eq!(b.len(), 26 * 16 - 20 * 10);
+        assert!((cell - dp * dp).abs() < 1e-15);
+        // Every point within 2h behind the walls (corners included) has a particle within
+        // dp/√2 (the lattice's largest hole): no gap in the band.
+        for k in 0..200 {
+            for m in 0..200 {
+                let x = -0.1 - support + (0.2 + 2.0 * support) * k as Real / 199.0;
+                let y = 0.05 - support + (0.1 + 2.0 * support) * m as Real / 199.0;
+                let inside = x.abs() < 0.1 && (0.05..0.15).contains(&y);
+                if inside {
+                    continue;
+                }
+                let nearest = (0..b.len())
+                    .map(|a| (b.tank_x[a] - x).hypot(b.tank_y[a] - y))
+                    .fold(Real::INFINITY, Real::min);
+                assert!(nearest <= dp / 2.0_f64.sqrt() + 1e-12, "hole at ({x}, {y})");
+            }
+        }
+    }
+}
