@@ -5,7 +5,8 @@
 mod common;
 
 use slosh::case::{Case, WallKind};
-use slosh::probes::probe_pressure;
+use slosh::motion::{MotionTable, TankMotion};
+use slosh::probes::{gauge_elevation, probe_pressure};
 use slosh::run::{max_speed, settle, Silent};
 use slosh::solver::Simulation;
 use slosh::{Real, GRAVITY};
@@ -131,4 +132,130 @@ fn the_repulsive_walls_refuse_a_column_they_cannot_hold() {
             .validate()
             .unwrap_or_else(|e| panic!("{} refined: {e}", refined.name));
     }
+}
+
+#[test]
+fn bottom_probes_and_gauges_read_the_still_layer_across_the_whole_tank() {
+    let mut case = coarse_dummy_case();
+    case.run.settling_time = 2.0;
+    let mut sim = Simulation::new(&case);
+    settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
+    // Half a second at rest after settling, so that the probes read a resting state, not the
+    // settling's last instant.
+    while sim.time() < 0.5 {
+        sim.step(1.0).expect("valid");
+    }
+    let (breadth, depth, dp) = (
+        case.tank.breadth,
+        case.liquid.depth,
+        case.sph.particle_spacing,
+    );
+    let expected = case.liquid.density * GRAVITY * depth;
+    let mut worst: Real = 0.0;
+    for k in 0..9 {
+        let x = (-0.4 + 0.1 * k as Real) * breadth;
+        let measured = probe_pressure(&sim, [x, case.tank.bottom_above_axis]);
+        eprintln!("bottom probe at x = {x:+.3} m: {measured:.2} Pa vs ρ0 g d = {expected:.2} Pa");
+        worst = worst.max((measured / expected - 1.0).abs());
+    }
+    // 2%: the bound for every bottom probe of a resting layer.
+    assert!(
+        worst < 0.02,
+        "a bottom probe is off by {:.2}% of ρ0 g d",
+        100.0 * worst
+    );
+    let mut worst_gauge: Real = 0.0;
+    for k in 0..9 {
+        let x = (-0.4 + 0.1 * k as Real) * breadth;
+        let elevation = gauge_elevation(&sim, &case, x);
+        eprintln!("gauge at x = {x:+.3} m: {elevation:.5} m vs depth {depth:.5} m");
+        worst_gauge = worst_gauge.max((elevation - depth).abs());
+    }
+    // dp/4: the bound; the liquid fills the drawn tank, so the surface is at the depth
+    // with no offset (the ½ crossing of the volume fraction sits on the lattice's edge).
+    assert!(
+        worst_gauge < 0.25 * dp,
+        "a gauge is off by {worst_gauge:.5} m (dp/4 = {:.5} m)",
+        0.25 * dp
+    );
+}
+
+/// Settles the coarse paper tank upright with dummy walls, heels it to `heel_deg` along
+/// θ = θ_h ½(1 − cos(π t/T_r)) over T_r = three first-mode periods (a motion table sampled
+/// every millisecond), holds it, and returns the mean moment over one first-mode period from
+/// half a period after the heel is reached, with the exact static moment of the liquid's
+/// weight in the drawn tank.
+fn heeled_moment(heel_deg: Real) -> (Real, Real) {
+    let case = coarse_dummy_case();
+    let mut sim = Simulation::new(&case);
+    let area: Real = sim.fluid.mass.iter().sum::<Real>() / case.liquid.density;
+    settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
+    let period = 2.0 * std::f64::consts::PI / case.first_sloshing_frequency();
+    let ramp = 3.0 * period;
+    let heel = heel_deg.to_radians();
+    let mut table = MotionTable::default();
+    let samples = (ramp / 1e-3).ceil() as usize;
+    for k in 0..=samples {
+        let t = ramp * k as Real / samples as Real;
+        table.times.push(t);
+        table.x.push(0.0);
+        table.y.push(0.0);
+        table
+            .angle
+            .push(0.5 * heel * (1.0 - (std::f64::consts::PI * t / ramp).cos()));
+    }
+    sim.set_motion(TankMotion {
+        table: Some(table),
+        ..TankMotion::default()
+    });
+    let (start, end) = (ramp + 0.5 * period, ramp + 1.5 * period);
+    let (mut integral, mut span) = (0.0, 0.0);
+    while sim.time() < end {
+        let report = sim.step(1.0).expect("the heeled tank stays valid");
+        if report.time >= start {
+            integral += report.loads.moment * report.dt;
+            span += report.dt;
+        }
+    }
+    let expected = case
+        .tank_shape()
+        .static_moment(heel, area, case.liquid.density);
+    (integral / span, expected)
+}
+
+#[test]
+#[ignore = "fails: -2.57% at 3° (bound 1%); the layer sticks and slips (see the comment)"]
+fn the_moment_of_a_slowly_heeled_tank_is_the_static_moment_at_three_degrees() {
+    // Measured (dp = 5 mm, c_s = 25 m/s, leap-frog at Δt_2): -2.57% over the period held. The
+    // liquid does not follow the heel quasi-statically: its weight's own moment lags the exact
+    // one through the ramp (0.56 vs 2.26 N·m/m at 0.55°) and then jumps (stick-slip of the
+    // six-row lattice over the wall particles' lattice of the same spacing), and the jumps
+    // leave pressure waves that swing the wall load by ±30% of the weight. Not yet solved.
+    let (moment, expected) = heeled_moment(3.0);
+    eprintln!(
+        "3°: moment {moment:.5} N·m/m vs exact {expected:.5} ({:+.3}%)",
+        100.0 * (moment / expected - 1.0)
+    );
+    // 1%: the bound at 3°, against the exact polygon moment of the drawn tank.
+    assert!(
+        (moment / expected - 1.0).abs() < 0.01,
+        "moment {moment:.5} N·m/m vs exact {expected:.5}"
+    );
+}
+
+#[test]
+#[ignore = "fails: -14.3% at 0.5° (bound 2%); the layer sticks (see the 3° test)"]
+fn the_moment_of_a_slowly_heeled_tank_is_the_static_moment_at_half_a_degree() {
+    // Measured: -14.3% (the liquid's weight moment 1.77 N·m/m of the exact 2.06 at the end,
+    // still creeping towards it).
+    let (moment, expected) = heeled_moment(0.5);
+    eprintln!(
+        "0.5°: moment {moment:.6} N·m/m vs exact {expected:.6} ({:+.3}%)",
+        100.0 * (moment / expected - 1.0)
+    );
+    // 2%: the bound at 0.5°, where the moment is six times smaller than at 3°.
+    assert!(
+        (moment / expected - 1.0).abs() < 0.02,
+        "moment {moment:.6} N·m/m vs exact {expected:.6}"
+    );
 }

@@ -123,11 +123,15 @@ pub fn wall_gap(case: &Case) -> Real {
 }
 
 /// How far outside the tank's walls the boundary particles sit (m): the wall gap with the
-/// offset placement, zero on the walls (the paper's).
+/// offset placement, zero on the walls (the paper's); dp/2 for the dummy walls, their first
+/// layer.
 pub fn boundary_offset(case: &Case) -> Real {
     if case.sph.walls == WallKind::Dummy {
-        // The dummy particles lie behind the drawn walls; the rectangle is the tank's.
-        return 0.0;
+        // The dummy particles fill a band behind the drawn walls; the rectangle is that of
+        // their first layer's centres, dp/2 outside, beyond which a particle has left the
+        // tank (a liquid particle may cross the wall face by a little, held by the band's
+        // pressure, as by any fluid neighbour).
+        return 0.5 * case.sph.particle_spacing;
     }
     match case.sph.boundary_placement {
         BoundaryPlacement::Offset => wall_gap(case).max(0.0),

@@ -16,11 +16,14 @@
 //! eq. 8). The wall particles then enter the Delorme paper's sums as fluid neighbours of
 //! volume dp² and mass m_w = ρ0·dp²: the continuity equation (eq. 4) with their rigid-body
 //! velocity v_w, the momentum equation (eq. 5) with their p_w, ρ_w, and the artificial
-//! viscosity (eqs. 6-7) with v_w as well. That last choice is the free-slip reading: Π acts
-//! only on pairs that approach (v·r < 0), so it damps the liquid's approach to the wall and
-//! leaves a slide along it nearly free; the no-slip velocity of eq. (22), ṽ_w = 2 v_w − v̂_w
-//! (v̂_w the Shepard average of the fluid velocities, eq. 23), is not used (the paper's liquid
-//! has no physical viscosity to make a no-slip wall meaningful).
+//! viscosity (eqs. 6-7) with only the normal part of the relative velocity, ((v_i − v_w)·n_w) n_w
+//! (n_w the wall particle's band normal). That is the free-slip choice: Π damps the liquid's
+//! approach to the wall and not a slide along it; the no-slip velocity of eq. (22),
+//! ṽ_w = 2 v_w − v̂_w (v̂_w the Shepard average of the fluid velocities, eq. 23), is not used
+//! (the paper's liquid has no physical viscosity to make a no-slip wall meaningful). The pair
+//! term stays central, so the balances below hold. The extrapolated pressure is floored at
+//! zero (a departure from eq. 27: where the free surface meets a wall it can turn negative, and
+//! a wall in tension pulls the contact line's particles into its band).
 //!
 //! Every wall term is a pair force along r_iw, so the load on the tank is exactly the reaction
 //! of what the walls do to the liquid (action equals reaction): the force of wall particle a on
@@ -149,7 +152,11 @@ impl DummyWalls {
         let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
         let r2 = dx * dx + dy * dy;
         let grad = self.gradients.at(r2);
-        let v_dot_r = (i.vx - self.vx[a]) * dx + (i.vy - self.vy[a]) * dy;
+        // Free slip: only the relative velocity along the wall particle's normal enters Π
+        // (eq. 6), so Π damps the approach to the wall and not a slide along it.
+        let (nx, ny) = (b.nx[a], b.ny[a]);
+        let normal_velocity = (i.vx - self.vx[a]) * nx + (i.vy - self.vy[a]) * ny;
+        let v_dot_r = normal_velocity * (nx * dx + ny * dy);
         let pi = self
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
@@ -304,9 +311,10 @@ impl WallModel for DummyWalls {
             } else {
                 0.0
             };
-            // The inverse of eq. (8) needs p > −B; a wall particle under a free surface that
-            // far in tension would be a broken state, not a pressure.
-            let p = p.max(-0.9 * self.eos.stiffness());
+            // No tension at the wall: where the free surface meets a wall the extrapolation
+            // can turn negative, and a wall that pulls sucks the contact line's particles into
+            // its band (they left the tank through the side wall within 10 s of a 0.5° heel).
+            let p = p.max(0.0);
             let rho = self.eos.density(p);
             self.pressure[a] = p;
             self.density[a] = rho;
