@@ -1,9 +1,10 @@
 //! Without artificial viscosity the SPH equations conserve energy (kinetic, gravitational,
-//! internal of eq. 8 and the boundary force's potential); the leap-frog must keep it.
+//! internal of eq. 8 and the boundary force's potential); the leap-frog keeps it to second
+//! order in the step.
 
 mod common;
 
-use slosh::case::{Case, Integrator};
+use slosh::case::{Case, Integrator, WallKind};
 use slosh::kernel::tangential_weight;
 use slosh::run::{settle, Silent};
 use slosh::solver::Simulation;
@@ -24,7 +25,36 @@ fn profile_potential(u: Real) -> Real {
     }
 }
 
-/// Total energy per unit width (J/m) of the liquid in the still tank.
+/// Internal energy per unit mass (J/kg) of the Tait law of eq. (8), P = B[(ρ/ρ0)^7 − 1]:
+/// e(ρ) = ∫ P/ρ² dρ = B(ρ/ρ0)^6/(6ρ0) + B/ρ (+ a constant), so that de = (P/ρ²) dρ, the
+/// work of the pressure in the continuity equation's compression.
+fn internal_energy(rho: Real, rho0: Real, stiffness: Real) -> Real {
+    stiffness * (rho / rho0).powi(6) / (6.0 * rho0) + stiffness / rho
+}
+
+#[test]
+fn the_internal_energy_grows_by_the_pressure_work() {
+    let eos = slosh::eos::Tait::new(1000.0, 25.0);
+    let stiffness = eos.stiffness();
+    for rho in [990.0, 999.0, 1000.0, 1000.5, 1003.0, 1010.0] {
+        let d = 1e-3;
+        let slope = (internal_energy(rho + d, 1000.0, stiffness)
+            - internal_energy(rho - d, 1000.0, stiffness))
+            / (2.0 * d);
+        let expected = eos.pressure(rho) / (rho * rho);
+        // Central difference error d²e'''/6 ≈ 1e-6·(B/ρ0³·42 ≈ 3.7e-3): 1e-8 J/kg per kg/m³,
+        // beside rounding of e ~ 90 J/kg over 2e-3 (1e-11). P/ρ² reaches 3e-4 here.
+        assert!(
+            (slope - expected).abs() < 1e-8,
+            "ρ = {rho}: de/dρ = {slope:e} vs P/ρ² = {expected:e}"
+        );
+    }
+}
+
+/// Total energy per unit width (J/m) of the liquid in the still tank: kinetic, gravitational,
+/// internal (eq. 8) and, for the repulsive walls, the potential of their force (eqs. 9-11).
+/// The dummy walls' forces are the pair terms of eq. (5) with an extrapolated pressure, for
+/// which no potential is known: only the liquid's energy is counted.
 fn energy(sim: &Simulation, case: &Case) -> Real {
     let f = &sim.fluid;
     let b = &sim.boundary;
@@ -32,20 +62,20 @@ fn energy(sim: &Simulation, case: &Case) -> Real {
     let strength = case.sph.boundary_force_coefficient * case.sph.sound_speed.powi(2);
     let rho0 = case.liquid.density;
     let stiffness = case.sph.sound_speed.powi(2) * rho0 / 7.0;
-    // e(ρ) = ∫ P/ρ² dρ for P = B[(ρ/ρ0)^7 − 1].
-    let internal = |rho: Real| stiffness * (rho / rho0).powi(6) / (6.0 * rho) + stiffness / rho;
+    let repulsive = case.sph.walls == WallKind::Repulsive;
     let mut total = 0.0;
     for i in 0..f.len() {
         let kinetic = 0.5 * (f.vx[i].powi(2) + f.vy[i].powi(2));
         let mut wall = 0.0;
-        for a in 0..b.len() {
+        for a in (0..b.len()).filter(|_| repulsive) {
             let (rx, ry) = (f.x[i] - b.x[a], f.y[i] - b.y[a]);
             let normal = rx * b.nx[a] + ry * b.ny[a];
             let along = rx * b.ny[a] - ry * b.nx[a];
             wall +=
                 strength * profile_potential(normal / h) * tangential_weight(along, b.spacing[a]);
         }
-        total += f.mass[i] * (kinetic + GRAVITY * f.y[i] + internal(f.density[i]) + wall);
+        total += f.mass[i]
+            * (kinetic + GRAVITY * f.y[i] + internal_energy(f.density[i], rho0, stiffness) + wall);
     }
     total
 }
@@ -53,8 +83,14 @@ fn energy(sim: &Simulation, case: &Case) -> Real {
 /// Settles a deep tank, starts its first sloshing mode as a potential flow and returns the
 /// largest departure of the energy from its start over `duration`, over the start's kinetic
 /// energy.
-fn relative_energy_error(integrator: Integrator, factor: Real, duration: Real) -> Real {
+fn relative_energy_error(
+    walls: WallKind,
+    integrator: Integrator,
+    factor: Real,
+    duration: Real,
+) -> Real {
     let mut case = common::coarse_case();
+    case.sph.walls = walls;
     case.tank.breadth = 0.3;
     case.tank.height = 0.3;
     case.liquid.depth = 0.1;
@@ -91,31 +127,62 @@ fn relative_energy_error(integrator: Integrator, factor: Real, duration: Real) -
             worst = worst.max((energy(&sim, &case) - start).abs());
         }
     }
+    eprintln!(
+        "{} walls, {}, Δt_2·{factor}: energy at the end departs by {:+.3e} of the wave's kinetic energy",
+        walls.name(),
+        integrator.name(),
+        (energy(&sim, &case) - start) / kinetic
+    );
     worst / kinetic
 }
 
 #[test]
-fn leapfrog_keeps_the_energy_of_a_free_wave_where_the_predictor_corrector_grows() {
-    let full = relative_energy_error(Integrator::Leapfrog, 1.0, 1.0);
-    let quarter = relative_energy_error(Integrator::Leapfrog, 0.25, 1.0);
-    let reference = relative_energy_error(Integrator::PredictorCorrector, 0.25, 0.5);
-    eprintln!(
-        "largest energy error, in units of the wave's kinetic energy: leap-frog {full:.3} \
-         (at Δt_2/4: {quarter:.3}) over 1 s, predictor-corrector {reference:.1} over 0.5 s"
+fn leapfrog_energy_error_is_second_order_in_the_step_where_the_predictor_corrector_grows() {
+    let full = relative_energy_error(WallKind::Repulsive, Integrator::Leapfrog, 1.0, 1.0);
+    let half = relative_energy_error(WallKind::Repulsive, Integrator::Leapfrog, 0.5, 1.0);
+    let reference = relative_energy_error(
+        WallKind::Repulsive,
+        Integrator::PredictorCorrector,
+        0.25,
+        0.5,
     );
-    // 0.5: the leap-frog's error does not shrink with the step (0.24-0.32 measured at Δt_2,
-    // Δt_2/2 and Δt_2/4), so it is the model's own: the tangential weights P of eq. (11) carry
-    // no tangential force, so the wall force is not exactly a potential force.
-    for error in [full, quarter] {
-        assert!(
-            error < 0.5,
-            "leap-frog energy error {error:.3} of the wave's kinetic energy"
-        );
-    }
+    eprintln!(
+        "largest energy error, in units of the wave's kinetic energy: leap-frog {full:.2e} at \
+         Δt_2, {half:.2e} at Δt_2/2 (ratio {:.2}) over 1 s, predictor-corrector {reference:.1} \
+         over 0.5 s",
+        full / half
+    );
+    // The leap-frog is second order: halving Δt divides its energy error by 4; 3 to 5.5 leaves
+    // room for the higher-order terms and for sampling the error every 25 steps.
+    assert!(
+        (3.0..5.5).contains(&(full / half)),
+        "energy error {full:.2e} at Δt_2 and {half:.2e} at Δt_2/2: ratio {:.2}",
+        full / half
+    );
+    // And small: a percent of the wave's kinetic energy is far above what a second-order
+    // scheme leaves at c k Δt ≲ 1 over 1 s.
+    assert!(full < 0.01, "leap-frog energy error {full:.2e}");
     // Without viscosity the predictor-corrector (explicit midpoint) grows every acoustic
     // mode: the departure README explains. 5 is far below its e-fold growth every ~0.2 s.
     assert!(
         reference > 5.0,
         "predictor-corrector energy error only {reference:.2}"
+    );
+}
+
+#[test]
+#[ignore = "fails: with dummy walls the energy error is the model's (it gains 0.62, 0.57, 0.50 of the wave's kinetic energy at Δt_2, /2, /4 over 1 s), not the integrator's"]
+fn leapfrog_energy_error_is_second_order_in_the_step_with_dummy_walls() {
+    // The dummy walls' pressure is extrapolated from the liquid (Adami et al. 2012, eq. 27),
+    // not derived from a potential, and floored at zero: the model itself does work on the
+    // liquid, so the error does not fall with the step.
+    let full = relative_energy_error(WallKind::Dummy, Integrator::Leapfrog, 1.0, 1.0);
+    let half = relative_energy_error(WallKind::Dummy, Integrator::Leapfrog, 0.5, 1.0);
+    eprintln!("dummy walls: {full:.3} at Δt_2, {half:.3} at Δt_2/2");
+    // Second order: 4, with the room the repulsive test leaves.
+    assert!(
+        (3.0..5.5).contains(&(full / half)),
+        "ratio {:.2}",
+        full / half
     );
 }
