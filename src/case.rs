@@ -519,18 +519,6 @@ impl Case {
                 ),
             ));
         }
-        match s.walls {
-            WallKind::Repulsive => self.validate_repulsive_load()?,
-            WallKind::Dummy => {
-                if s.boundary_placement == BoundaryPlacement::OnWall {
-                    return Err(CaseError::Invalid {
-                        field: "sph.boundary_placement",
-                        value: "\"on-wall\"".into(),
-                        allowed: "must not be \"on-wall\" with sph.walls = \"dummy\": the dummy particles fill the kernel support behind the walls and the liquid fills the tank as drawn, without the repulsive walls' gap".into(),
-                    });
-                }
-            }
-        }
         // The walls repel up to 2h from each side: a narrower tank has no interior left.
         if t.breadth < 10.0 * s.particle_spacing {
             return Err(invalid(
@@ -625,6 +613,18 @@ impl Case {
         }
         self.validate_regions()?;
         self.validate_table()?;
+        match s.walls {
+            WallKind::Repulsive => self.validate_repulsive_load()?,
+            WallKind::Dummy => {
+                if s.boundary_placement == BoundaryPlacement::OnWall {
+                    return Err(CaseError::Invalid {
+                        field: "sph.boundary_placement",
+                        value: "\"on-wall\"".into(),
+                        allowed: "must not be \"on-wall\" with sph.walls = \"dummy\": the dummy particles fill the kernel support behind the walls and the liquid fills the tank as drawn, without the repulsive walls' gap".into(),
+                    });
+                }
+            }
+        }
         validate_names("gauges.name", self.gauges.iter().map(|g| g.name.as_str()))?;
         validate_names("probes.name", self.probes.iter().map(|p| p.name.as_str()))?;
         for g in &self.gauges {
@@ -714,15 +714,26 @@ impl Case {
         Ok(())
     }
 
-    /// The deepest still liquid of the case (m): the layer's depth, or the highest top of its
-    /// rectangles (`liquid.regions`), plus, in a heeled tank, the rise of the level at the low
-    /// wall (B/2)·tan θ0.
+    /// The deepest still liquid of the case (m): the highest top of its rectangles
+    /// (`liquid.regions`, upright), or the layer's depth; in a heeled tank, the height of the
+    /// level above the lowest corner of the liquid's exact polygon (`geometry`).
     pub fn deepest_still_liquid(&self) -> Real {
-        let layer = match &self.liquid.regions {
-            Some(regions) => regions.iter().map(|r| r[3]).fold(0.0, Real::max),
-            None => self.liquid.depth,
-        };
-        layer + 0.5 * self.tank.breadth * self.motion.heel_deg.to_radians().abs().tan()
+        if let Some(regions) = &self.liquid.regions {
+            return regions.iter().map(|r| r[3]).fold(0.0, Real::max);
+        }
+        if self.motion.heel_deg == 0.0 {
+            return self.liquid.depth;
+        }
+        let polygon = self.tank_shape().liquid_polygon(
+            self.motion.heel_deg.to_radians(),
+            self.tank.breadth * self.liquid.depth,
+        );
+        let (low, high) = polygon
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), p| {
+                (a.min(p[1]), b.max(p[1]))
+            });
+        high - low
     }
 
     /// The deepest still liquid (m) one row of repulsive boundary particles can carry: at the

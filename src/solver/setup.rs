@@ -166,6 +166,9 @@ pub fn wall_standoff(case: &Case) -> Real {
 
 /// Distance (m) from a wall at which the repulsion balances the hydrostatic pressure at
 /// `depth` below the surface on a particle of spacing dp: f/h·F_b(u) = g·depth/dp, u = r⊥/h.
+/// Beyond the plateau of eq. (9) (F_b = 2/3) no distance does, and the bisection stops at
+/// u = 2/3: `Case::validate` refuses such a case (`Case::repulsive_depth_limit`), so a
+/// validated case never reaches that cap.
 fn standoff_under(case: &Case, depth: Real) -> Real {
     let h = case.smoothing_length();
     let f = case.sph.boundary_force_coefficient * case.sph.sound_speed.powi(2);
