@@ -259,3 +259,61 @@ fn the_moment_of_a_slowly_heeled_tank_is_the_static_moment_at_half_a_degree() {
         "moment {moment:.6} N·m/m vs exact {expected:.6}"
     );
 }
+
+/// Angular momentum of the liquid about the earth point `axis` (kg·m²/s per unit width).
+fn angular_momentum(sim: &Simulation, axis: [Real; 2]) -> Real {
+    let f = &sim.fluid;
+    (0..f.len())
+        .map(|i| f.mass[i] * ((f.x[i] - axis[0]) * f.vy[i] - (f.y[i] - axis[1]) * f.vx[i]))
+        .sum()
+}
+
+/// Moment of the liquid's weight about `axis` (N·m/m), counter-clockwise positive.
+fn gravity_moment(sim: &Simulation, axis: [Real; 2]) -> Real {
+    let f = &sim.fluid;
+    (0..f.len())
+        .map(|i| -f.mass[i] * GRAVITY * (f.x[i] - axis[0]))
+        .sum()
+}
+
+#[test]
+fn the_liquid_angular_momentum_changes_by_the_moments_of_gravity_and_the_walls() {
+    // The paper's roll, 6° at ω = 2.65 rad/s (resonant, ω_1 = 2.653), at dp = 5 mm, ramped in
+    // over one period; the balance is checked over the second period, sloshing in full.
+    let mut case = common::coarse_case();
+    case.sph.walls = WallKind::Dummy;
+    case.validate().unwrap();
+    let mut sim = Simulation::new(&case);
+    settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
+    let period = case.period();
+    let axis = [0.0, 0.0];
+    let (mut worst, mut largest_moment): (Real, Real) = (0.0, 0.0);
+    // (L^n, τ^n, Δt_n) of the last step.
+    let mut previous: Option<(Real, Real, Real)> = None;
+    while sim.time() < 2.0 * period {
+        let (momentum, gravity) = (angular_momentum(&sim, axis), gravity_moment(&sim, axis));
+        let report = sim.step(1.0).expect("the rolled tank stays valid");
+        // The walls' moment on the liquid is the opposite of the liquid's on the tank (eq. 12).
+        let torque = gravity - report.loads.moment;
+        if let Some((last_momentum, last_torque, last_dt)) = previous {
+            // The kick-drift-kick leap-frog changes L by Δt·½(τ^n + τ^{n+1}) exactly when the
+            // pair forces are central (pairs of fluid particles cancel): the check is on the
+            // loads being the reactions of exactly the forces the liquid feels.
+            if report.time > period {
+                let rate = (momentum - last_momentum) / last_dt;
+                worst = worst.max((rate - 0.5 * (last_torque + torque)).abs());
+                largest_moment = largest_moment.max(report.loads.moment.abs());
+            }
+        }
+        previous = Some((momentum, torque, report.dt));
+    }
+    eprintln!(
+        "angular momentum balance: largest departure {worst:.3e} N·m/m, moment amplitude \
+         {largest_moment:.3} N·m/m"
+    );
+    // 1% of the moment amplitude: the issue's bound.
+    assert!(
+        worst < 0.01 * largest_moment,
+        "dL/dt departs from the moments by {worst:.3e} N·m/m (amplitude {largest_moment:.3})"
+    );
+}
