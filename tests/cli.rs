@@ -140,13 +140,16 @@ fn bad_case_is_refused_naming_the_field() {
 #[test]
 fn blow_up_stops_with_a_clear_error_and_keeps_the_series() {
     let dir = scratch("blowup");
-    // A sound speed of 4 m/s is far too soft for the walls: particles are driven into them.
+    // A sound speed of 8 m/s is far too soft for the walls under the 6° roll: particles are
+    // driven into them. (At 4 m/s the case is refused before it runs: one row of repulsive
+    // particles could not carry even the still layer, `Case::repulsive_depth_limit`; at 8 m/s
+    // it carries 0.0335 m of the 0.03 m.)
     let case = case_file(
         &dir,
         &[
             ("particle_spacing", "0.005"),
             ("boundary_spacing", "0.005"),
-            ("sound_speed", "4.0"),
+            ("sound_speed", "8.0"),
             ("settling_time", "0.05"),
         ],
     );
