@@ -180,13 +180,16 @@ fn bottom_probes_and_gauges_read_the_still_layer_across_the_whole_tank() {
     );
 }
 
-/// Settles the coarse paper tank upright with dummy walls, heels it to `heel_deg` along
+/// Settles the paper tank at spacing `dp` upright with dummy walls, heels it to `heel_deg` along
 /// θ = θ_h ½(1 − cos(π t/T_r)) over T_r = three first-mode periods (a motion table sampled
 /// every millisecond), holds it, and returns the mean moment over one first-mode period from
 /// half a period after the heel is reached, with the exact static moment of the liquid's
 /// weight in the drawn tank.
-fn heeled_moment(heel_deg: Real) -> (Real, Real) {
-    let case = coarse_dummy_case();
+fn heeled_moment(heel_deg: Real, dp: Real) -> (Real, Real) {
+    let mut case = coarse_dummy_case();
+    case.sph.particle_spacing = dp;
+    case.sph.boundary_spacing = dp;
+    case.validate().unwrap();
     let mut sim = Simulation::new(&case);
     let area: Real = sim.fluid.mass.iter().sum::<Real>() / case.liquid.density;
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
@@ -224,14 +227,16 @@ fn heeled_moment(heel_deg: Real) -> (Real, Real) {
 }
 
 #[test]
-#[ignore = "fails: -2.57% at 3° (bound 1%); the layer sticks and slips (see the comment)"]
 fn the_moment_of_a_slowly_heeled_tank_is_the_static_moment_at_three_degrees() {
-    // Measured (dp = 5 mm, c_s = 25 m/s, leap-frog at Δt_2): -2.57% over the period held. The
-    // liquid does not follow the heel quasi-statically: its weight's own moment lags the exact
-    // one through the ramp (0.56 vs 2.26 N·m/m at 0.55°) and then jumps (stick-slip of the
-    // six-row lattice over the wall particles' lattice of the same spacing), and the jumps
-    // leave pressure waves that swing the wall load by ±30% of the weight. Not yet solved.
-    let (moment, expected) = heeled_moment(3.0);
+    // At dp = 2.5 mm (the paper's 2.8 mm is close): measured -0.61%. At the coarse 5 mm it
+    // is -2.57%: the liquid does not follow the heel quasi-statically there, its weight's own
+    // moment lagging the exact one through the ramp (0.56 vs 2.26 N·m/m at 0.55°) and then
+    // jumping (stick-slip of the six-row lattice over the wall particles' lattice of the same
+    // spacing), and the jumps leave pressure waves that swing the wall load by ±30% of the
+    // weight. Started level in the heeled tank (no ramp) it is -4.4% at 5 mm, -1.06% at
+    // 2.5 mm; with α = 0.1 the noise goes and the -3.4% at 5 mm stays: an error of the walls
+    // at the particle scale, which halving dp divides by four here.
+    let (moment, expected) = heeled_moment(3.0, 0.0025);
     eprintln!(
         "3°: moment {moment:.5} N·m/m vs exact {expected:.5} ({:+.3}%)",
         100.0 * (moment / expected - 1.0)
@@ -244,11 +249,12 @@ fn the_moment_of_a_slowly_heeled_tank_is_the_static_moment_at_three_degrees() {
 }
 
 #[test]
-#[ignore = "fails: -14.3% at 0.5° (bound 2%); the layer sticks (see the 3° test)"]
+#[ignore = "fails: -7.5% at 0.5° and dp = 2.5 mm (bound 2%), -14.3% at 5 mm; ~90 s"]
 fn the_moment_of_a_slowly_heeled_tank_is_the_static_moment_at_half_a_degree() {
-    // Measured: -14.3% (the liquid's weight moment 1.77 N·m/m of the exact 2.06 at the end,
-    // still creeping towards it).
-    let (moment, expected) = heeled_moment(0.5);
+    // Measured: -7.50% at dp = 2.5 mm (the liquid's weight moment 1.91 N·m/m of the exact
+    // 2.06), -14.3% at 5 mm: the error halves with dp, an offset of the liquid of a fraction
+    // of a spacing that a six times smaller moment than at 3° shows six times larger.
+    let (moment, expected) = heeled_moment(0.5, 0.0025);
     eprintln!(
         "0.5°: moment {moment:.6} N·m/m vs exact {expected:.6} ({:+.3}%)",
         100.0 * (moment / expected - 1.0)
