@@ -227,7 +227,7 @@ impl Simulation {
     }
 
     /// Force of the liquid on each boundary particle (N/m, earth frame), the reactions of
-    /// eqs. (9)-(11) that eq. (12) sums: wall loads resolved along the walls. It reads the
+    /// eqs. (9)-(11) (or of the dummy walls' pair terms of eq. 5) that eq. (12) sums: wall loads resolved along the walls. It reads the
     /// fluid–wall pairs of the last list update, which after a leap-frog step are those of the
     /// current state (after a predictor-corrector step, of its half step: a pair is missed only
     /// if the particles moved more than the skin since). It rebuilds nothing.
@@ -236,10 +236,12 @@ impl Simulation {
     }
 
     /// The pressure the wall feels (Pa) at `tank_point`, when that point lies on a wall (within
-    /// dp/2 of it): the normal force of the liquid on the wall's boundary particles per unit
-    /// length (the reactions of eqs. 9-11, those eq. 12 sums), Shepard-averaged along the wall
-    /// with the kernel's weights over ±2h. None off the walls, or with no boundary particle near.
-    /// Like `wall_forces`, from the pairs of the last list update.
+    /// dp/2 of it). Repulsive walls: the normal force of the liquid on the wall's boundary
+    /// particles per unit length (the reactions of eqs. 9-11, those eq. 12 sums),
+    /// Shepard-averaged along the wall with the kernel's weights over ±2h. Dummy walls: the wall
+    /// pressure extrapolated to the point by eq. (27) of Adami et al. 2012. None off the walls,
+    /// or with no boundary particle (or liquid) near. Like `wall_forces`, from the pairs of the
+    /// last list update.
     pub fn wall_pressure(&self, tank_point: [Real; 2]) -> Option<Real> {
         self.boundary
             .wall_pressure(&self.fluid, &self.constants.physics.kernel, tank_point)
