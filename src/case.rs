@@ -141,9 +141,14 @@ pub struct LiquidSection {
 pub struct SphSection {
     /// Initial fluid particle spacing dp (m).
     pub particle_spacing: Real,
-    /// Smoothing length over particle spacing, h/dp (conventions default 1.3).
-    #[serde(default = "default_smoothing_ratio")]
-    pub smoothing_ratio: Real,
+    /// Smoothing length over particle spacing, h/dp; when absent the kernel's default
+    /// (`KernelShape::default_smoothing_ratio`: 1.3 for the cubic spline, as the conventions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothing_ratio: Option<Real>,
+    /// The kernel function W (`"cubic-spline"`, the paper's and the default, or
+    /// `"wendland-c2"`, Wendland 1995), both with support 2h.
+    #[serde(default, skip_serializing_if = "is_default_kernel")]
+    pub kernel: crate::sph::kernel::KernelShape,
     /// Numerical sound speed c_s (m/s), eq. (8).
     pub sound_speed: Real,
     /// Artificial viscosity α, eq. (6).
@@ -253,6 +258,12 @@ impl Integrator {
 }
 
 impl SphSection {
+    /// h/dp in use: the case's, or the kernel's default.
+    pub fn smoothing_ratio(&self) -> Real {
+        self.smoothing_ratio
+            .unwrap_or_else(|| self.kernel.default_smoothing_ratio())
+    }
+
     /// The factor C on Δt_2 in use: the case's, or the integrator's default.
     pub fn time_step_factor(&self) -> Real {
         self.courant_factor
@@ -260,8 +271,8 @@ impl SphSection {
     }
 }
 
-fn default_smoothing_ratio() -> Real {
-    1.3
+fn is_default_kernel(kernel: &crate::sph::kernel::KernelShape) -> bool {
+    *kernel == crate::sph::kernel::KernelShape::default()
 }
 fn default_alpha() -> Real {
     0.02
@@ -478,11 +489,11 @@ impl Case {
                 ),
             ));
         }
-        positive("sph.smoothing_ratio", s.smoothing_ratio)?;
-        if !(1.0..=2.5).contains(&s.smoothing_ratio) {
+        positive("sph.smoothing_ratio", s.smoothing_ratio())?;
+        if !(1.0..=2.5).contains(&s.smoothing_ratio()) {
             return Err(invalid(
                 "sph.smoothing_ratio",
-                s.smoothing_ratio,
+                s.smoothing_ratio(),
                 "must be between 1.0 and 2.5 (h/dp; 1.3 is usual)",
             ));
         }
@@ -510,7 +521,7 @@ impl Case {
                 "must be in (0, 1] (1 is the paper's criterion; the predictor-corrector needs about 0.25)",
             ));
         }
-        let smoothing_length = s.particle_spacing * s.smoothing_ratio;
+        let smoothing_length = s.particle_spacing * s.smoothing_ratio();
         if s.boundary_spacing > 2.0 * smoothing_length {
             return Err(invalid(
                 "sph.boundary_spacing",
@@ -825,7 +836,7 @@ impl Case {
 
     /// Smoothing length h = (h/dp)·dp (m).
     pub fn smoothing_length(&self) -> Real {
-        self.sph.particle_spacing * self.sph.smoothing_ratio
+        self.sph.particle_spacing * self.sph.smoothing_ratio()
     }
 
     /// The motion the moment's phase lag is measured against ("against the motion"): the roll

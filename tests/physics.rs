@@ -12,7 +12,21 @@ use slosh::{Real, GRAVITY};
 
 #[test]
 fn still_tank_stays_at_rest_with_hydrostatic_pressure() {
+    still_tank_stays_at_rest(coarse_case());
+}
+
+#[test]
+fn still_tank_with_the_wendland_kernel_stays_at_rest_with_hydrostatic_pressure() {
+    // The same checks and bounds as with the paper's cubic spline, at Wendland's own h/dp.
     let mut case = coarse_case();
+    case.sph.kernel = slosh::sph::kernel::KernelShape::WendlandC2;
+    case.sph.smoothing_ratio = None;
+    case.validate().unwrap();
+    assert_eq!(case.sph.smoothing_ratio(), 2.0);
+    still_tank_stays_at_rest(case);
+}
+
+fn still_tank_stays_at_rest(mut case: slosh::case::Case) {
     case.motion.roll_amplitude_deg = 0.0;
     // A longer settling than the default 1.5 s: the bound below leaves little room for the
     // free-surface waves that the start from a lattice leaves behind.

@@ -16,7 +16,7 @@ use crate::geometry::TankShape;
 use crate::integrators::{FixedPositions, Integrator, ParticleSystem, Scheme};
 use crate::motion::{Pose, TankMotion};
 use crate::pairs::{CacheState, PairCache, ViscosityVelocities};
-use crate::sph::kernel::CubicSpline;
+use crate::sph::kernel::Kernel;
 use crate::sph::loads::Loads;
 use crate::sph::neighbors::ParticleOrder;
 use crate::sph::particles::FluidParticles;
@@ -164,7 +164,7 @@ impl Simulation {
     }
 
     /// The kernel.
-    pub fn kernel(&self) -> &CubicSpline {
+    pub fn kernel(&self) -> &Kernel {
         &self.constants.physics.kernel
     }
 

@@ -8,7 +8,7 @@ use crate::integrators::{Leapfrog, PredictorCorrector, Scheme};
 use crate::motion::{Pose, TankMotion};
 use crate::pairs::PairCache;
 use crate::sph::eos::Tait;
-use crate::sph::kernel::CubicSpline;
+use crate::sph::kernel::Kernel;
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::FluidPhysics;
 use crate::sph::time_step::TimeStepLimits;
@@ -31,7 +31,7 @@ impl Simulation {
     /// hydrostatic densities (inverse of eq. 8), at rest, the tank still at its heel angle.
     pub fn new(case: &Case) -> Self {
         let h = case.smoothing_length();
-        let kernel = CubicSpline::new(h);
+        let kernel = Kernel::new(case.sph.kernel, h);
         let eos = Tait::new(case.liquid.density, case.sph.sound_speed);
         let viscosity = ArtificialViscosity {
             alpha: case.sph.viscosity_alpha,

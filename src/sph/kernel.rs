@@ -1,16 +1,56 @@
-//! Cubic spline kernel (Monaghan 1992, 2005) in 2D, eqs. (1)-(3), and its gradient tabulated
-//! for the pair loop. (The boundary profile of eqs. 9-11 lives with the walls that use it,
-//! `walls::repulsive`.)
+//! The SPH kernels in 2D, eqs. (1)-(3): the cubic spline (Monaghan 1992, 2005), the paper's,
+//! and the Wendland C2 function (Wendland 1995), and the gradient tabulated for the pair loop.
+//! (The boundary profile of eqs. 9-11 lives with the walls that use it, `walls::repulsive`.)
 
 use crate::Real;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// 2D normalisation of the cubic spline, σ = 10/(7π) (Monaghan 2005, eq. 2.6 in 2D).
 const SIGMA_2D: Real = 10.0 / (7.0 * PI);
 
-/// Cubic spline kernel W(r, h) with compact support 2h, used in eqs. (2)-(5).
+/// 2D normalisation of the Wendland C2 kernel with support 2h, α = 7/(4π) (Wendland 1995, with
+/// q = r/h ∈ [0, 2]: ∫ α (1 − q/2)⁴ (1 + 2q) dA = 1, checked in the tests).
+const WENDLAND_ALPHA_2D: Real = 7.0 / (4.0 * PI);
+
+/// Which kernel function W is; both have support 2h.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KernelShape {
+    /// The cubic spline of Monaghan (1992, 2005), the paper's (section 3.1).
+    #[default]
+    CubicSpline,
+    /// The Wendland C2 function (Wendland 1995, Adv. Comput. Math. 4, 389-396), free of the
+    /// pairing instability (Dehnen & Aly 2012, MNRAS 425, 1068-1082).
+    WendlandC2,
+}
+
+impl KernelShape {
+    /// The default h/dp: 1.3 for the cubic spline (conventions); 2 for Wendland C2, whose
+    /// smoother function needs more neighbours (Dehnen & Aly 2012). Measured in the coarse still
+    /// tank of `tests/physics.rs` (dp = 5 mm, repulsive walls): at h/dp = 1.3 and √2 the lattice
+    /// does not stay at rest (0.11 and 0.08 m/s against the 2%·√(gh) = 0.011 m/s bound), at
+    /// 1.6 and 2 it does; 2 keeps a margin, at about 2.4 times the cubic spline's neighbours.
+    pub fn default_smoothing_ratio(self) -> Real {
+        match self {
+            KernelShape::CubicSpline => 1.3,
+            KernelShape::WendlandC2 => 2.0,
+        }
+    }
+
+    /// The case-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelShape::CubicSpline => "cubic-spline",
+            KernelShape::WendlandC2 => "wendland-c2",
+        }
+    }
+}
+
+/// The SPH kernel W(r, h) with compact support 2h, used in eqs. (2)-(5).
 #[derive(Debug, Clone, Copy)]
-pub struct CubicSpline {
+pub struct Kernel {
+    shape: KernelShape,
     smoothing_length: Real,
     /// σ/h², the factor in front of W.
     value_factor: Real,
@@ -20,16 +60,31 @@ pub struct CubicSpline {
     inverse_smoothing_length: Real,
 }
 
-impl CubicSpline {
-    /// Kernel with smoothing length `smoothing_length` (m).
-    pub fn new(smoothing_length: Real) -> Self {
+impl Kernel {
+    /// The cubic spline with smoothing length `smoothing_length` (m).
+    pub fn cubic_spline(smoothing_length: Real) -> Self {
+        Self::new(KernelShape::CubicSpline, smoothing_length)
+    }
+
+    /// The kernel `shape` with smoothing length `smoothing_length` (m).
+    pub fn new(shape: KernelShape, smoothing_length: Real) -> Self {
         let h = smoothing_length;
+        let norm = match shape {
+            KernelShape::CubicSpline => SIGMA_2D,
+            KernelShape::WendlandC2 => WENDLAND_ALPHA_2D,
+        };
         Self {
+            shape,
             smoothing_length: h,
-            value_factor: SIGMA_2D / (h * h),
-            gradient_factor: SIGMA_2D / (h * h * h),
+            value_factor: norm / (h * h),
+            gradient_factor: norm / (h * h * h),
             inverse_smoothing_length: 1.0 / h,
         }
+    }
+
+    /// Which kernel function this is.
+    pub fn shape(&self) -> KernelShape {
+        self.shape
     }
 
     /// Smoothing length h (m).
@@ -42,9 +97,14 @@ impl CubicSpline {
         2.0 * self.smoothing_length
     }
 
-    /// W(r) (1/m²): σ/h² [1 − 3/2 q² + 3/4 q³] for q < 1, σ/h² (2 − q)³/4 for 1 ≤ q < 2, q = r/h.
+    /// W(r) (1/m²). Cubic spline: σ/h² [1 − 3/2 q² + 3/4 q³] for q < 1, σ/h² (2 − q)³/4 for
+    /// 1 ≤ q < 2; Wendland C2: α/h² (1 − q/2)⁴ (1 + 2q) for q < 2; q = r/h.
     pub fn value(&self, distance: Real) -> Real {
         let q = distance / self.smoothing_length;
+        if self.shape == KernelShape::WendlandC2 {
+            let s = (1.0 - 0.5 * q).max(0.0);
+            return self.value_factor * s * s * s * s * (1.0 + 2.0 * q);
+        }
         if q < 1.0 {
             self.value_factor * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
         } else if q < 2.0 {
@@ -55,9 +115,14 @@ impl CubicSpline {
         }
     }
 
-    /// dW/dr (1/m³), the radial derivative; ∇_i W_ij = (r_ij/|r_ij|) dW/dr.
+    /// dW/dr (1/m³), the radial derivative; ∇_i W_ij = (r_ij/|r_ij|) dW/dr. Wendland C2:
+    /// −5 α/h³ q (1 − q/2)³.
     pub fn derivative(&self, distance: Real) -> Real {
         let q = distance / self.smoothing_length;
+        if self.shape == KernelShape::WendlandC2 {
+            let s = (1.0 - 0.5 * q).max(0.0);
+            return -5.0 * self.gradient_factor * q * s * s * s;
+        }
         if q < 1.0 {
             self.gradient_factor * (-3.0 * q + 2.25 * q * q)
         } else if q < 2.0 {
@@ -74,6 +139,11 @@ impl CubicSpline {
     #[inline]
     pub fn derivative_over_distance(&self, distance: Real) -> Real {
         let q = distance * self.inverse_smoothing_length;
+        if self.shape == KernelShape::WendlandC2 {
+            // −5 α/h⁴ (1 − q/2)³: finite at r = 0 without a division.
+            let s = (1.0 - 0.5 * q).max(0.0);
+            return -5.0 * self.gradient_factor * self.inverse_smoothing_length * s * s * s;
+        }
         let outer_distance = (2.0 - q).max(0.0);
         let inner = -3.0 + 2.25 * q;
         let outer = -0.75 * outer_distance * outer_distance / q;
@@ -81,7 +151,7 @@ impl CubicSpline {
     }
 }
 
-/// (dW/dr)/r of the cubic spline tabulated against r² and interpolated linearly, for the pair
+/// (dW/dr)/r of the kernel tabulated against r² and interpolated linearly, for the pair
 /// loop: a multiplication, two loads and an interpolation instead of a square root and a division
 /// (the pair loop's bottleneck). With 4096 intervals on [0, 4h²] the error is below 1e-6 of the
 /// kernel's largest value from r = h/2 on (1e-5 from h/4), far below the method's own.
@@ -98,7 +168,7 @@ impl GradientTable {
     const INTERVALS: usize = 4096;
 
     /// The table of `kernel`'s (dW/dr)/r.
-    pub fn new(kernel: &CubicSpline) -> Self {
+    pub fn new(kernel: &Kernel) -> Self {
         let support_squared = kernel.support_radius().powi(2);
         let step = support_squared / Self::INTERVALS as Real;
         let mut values: Vec<Real> = (0..=Self::INTERVALS)
@@ -134,8 +204,11 @@ impl GradientTable {
 mod tests {
     use super::*;
 
+    /// Every kernel goes through the same checks.
+    const SHAPES: [KernelShape; 2] = [KernelShape::CubicSpline, KernelShape::WendlandC2];
+
     /// ∫W dA over the support by the midpoint rule in polar coordinates.
-    fn radial_integral(kernel: &CubicSpline, f: impl Fn(Real) -> Real) -> Real {
+    fn radial_integral(kernel: &Kernel, f: impl Fn(Real) -> Real) -> Real {
         let n = 200_000;
         let dr = kernel.support_radius() / n as Real;
         (0..n)
@@ -148,7 +221,12 @@ mod tests {
 
     #[test]
     fn gradient_table_matches_the_kernel() {
-        let kernel = CubicSpline::new(0.00364);
+        for shape in SHAPES {
+            gradient_table_matches(Kernel::new(shape, 0.00364));
+        }
+    }
+
+    fn gradient_table_matches(kernel: Kernel) {
         let table = GradientTable::new(&kernel);
         let h = kernel.smoothing_length();
         for k in 0..2000 {
@@ -170,17 +248,28 @@ mod tests {
 
     #[test]
     fn kernel_integrates_to_one() {
-        for h in [0.001, 0.0035, 0.1] {
-            let kernel = CubicSpline::new(h);
+        for (h, shape) in [0.001, 0.0035, 0.1]
+            .into_iter()
+            .flat_map(|h| SHAPES.map(|s| (h, s)))
+        {
+            let kernel = Kernel::new(shape, h);
             let integral = radial_integral(&kernel, |r| kernel.value(r));
             // Midpoint rule with 2e5 intervals: error ~1e-10, far below the 1e-6 asked.
-            assert!((integral - 1.0).abs() < 1e-6, "h = {h}: ∫W = {integral}");
+            assert!(
+                (integral - 1.0).abs() < 1e-6,
+                "{shape:?}, h = {h}: ∫W = {integral}"
+            );
         }
     }
 
     #[test]
     fn kernel_has_compact_support_and_is_positive() {
-        let kernel = CubicSpline::new(0.01);
+        for shape in SHAPES {
+            compact_and_positive(Kernel::new(shape, 0.01));
+        }
+    }
+
+    fn compact_and_positive(kernel: Kernel) {
         assert_eq!(kernel.value(0.02), 0.0);
         assert_eq!(kernel.derivative(0.0200001), 0.0);
         for k in 0..200 {
@@ -192,7 +281,12 @@ mod tests {
 
     #[test]
     fn gradient_matches_finite_difference() {
-        let kernel = CubicSpline::new(0.0035);
+        for shape in SHAPES {
+            gradient_matches(Kernel::new(shape, 0.0035));
+        }
+    }
+
+    fn gradient_matches(kernel: Kernel) {
         let step = 1e-8;
         for k in 1..140 {
             let r = k as Real * 5e-5;

@@ -2,7 +2,7 @@
 //! particle.
 
 use super::eos::Tait;
-use super::kernel::{CubicSpline, GradientTable};
+use super::kernel::{GradientTable, Kernel};
 use super::loads::BoundaryReaction;
 use super::viscosity::ArtificialViscosity;
 use crate::Real;
@@ -30,7 +30,7 @@ pub struct ParticleRates {
 #[derive(Debug, Clone)]
 pub struct FluidPhysics {
     /// The kernel W.
-    pub kernel: CubicSpline,
+    pub kernel: Kernel,
     /// The kernel's (dW/dr)/r tabulated against r², for the pair loop.
     pub gradients: GradientTable,
     /// Tait equation of state.
@@ -41,7 +41,7 @@ pub struct FluidPhysics {
 
 impl FluidPhysics {
     /// The constants for `kernel`, `eos` and `viscosity`, with the kernel's gradient table.
-    pub fn new(kernel: CubicSpline, eos: Tait, viscosity: ArtificialViscosity) -> Self {
+    pub fn new(kernel: Kernel, eos: Tait, viscosity: ArtificialViscosity) -> Self {
         Self {
             kernel,
             gradients: GradientTable::new(&kernel),

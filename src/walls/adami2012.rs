@@ -37,7 +37,7 @@ use super::{FluidSide, TankInstant, WallModel, WallSetup};
 use crate::geometry::TankShape;
 use crate::motion::Pose;
 use crate::sph::eos::Tait;
-use crate::sph::kernel::{CubicSpline, GradientTable};
+use crate::sph::kernel::{GradientTable, Kernel};
 use crate::sph::loads::BoundaryReaction;
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
@@ -93,7 +93,7 @@ pub struct DummyWalls {
     pose: Pose,
     /// Mass of a wall particle, ρ0 times its lattice cell (kg/m).
     mass: Real,
-    kernel: CubicSpline,
+    kernel: Kernel,
     gradients: GradientTable,
     eos: Tait,
     viscosity: ArtificialViscosity,
@@ -419,7 +419,7 @@ impl WallModel for DummyWalls {
     fn wall_pressure(
         &self,
         fluid: &FluidParticles,
-        kernel: &CubicSpline,
+        kernel: &Kernel,
         tank_point: [Real; 2],
     ) -> Option<Real> {
         let tank = &self.tank;

@@ -16,7 +16,7 @@ pub mod repulsive;
 
 use crate::geometry::TankShape;
 use crate::motion::{Pose, TankMotion};
-use crate::sph::kernel::CubicSpline;
+use crate::sph::kernel::Kernel;
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::Real;
@@ -115,7 +115,7 @@ pub trait WallModel: Sync {
     fn wall_pressure(
         &self,
         fluid: &FluidParticles,
-        kernel: &CubicSpline,
+        kernel: &Kernel,
         tank_point: [Real; 2],
     ) -> Option<Real>;
 }
@@ -203,7 +203,7 @@ impl WallModel for Walls {
     fn wall_pressure(
         &self,
         fluid: &FluidParticles,
-        kernel: &CubicSpline,
+        kernel: &Kernel,
         tank_point: [Real; 2],
     ) -> Option<Real> {
         match self {

@@ -8,7 +8,7 @@ use super::pairs::WallPairs;
 use super::particles::BoundaryParticles;
 use super::{FluidSide, TankInstant, WallModel, WallSetup};
 use crate::geometry::TankShape;
-use crate::sph::kernel::CubicSpline;
+use crate::sph::kernel::Kernel;
 use crate::sph::loads::BoundaryReaction;
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::ParticleRates;
@@ -148,7 +148,7 @@ impl WallModel for RepulsiveWalls {
     fn wall_pressure(
         &self,
         fluid: &FluidParticles,
-        kernel: &CubicSpline,
+        kernel: &Kernel,
         tank_point: [Real; 2],
     ) -> Option<Real> {
         if !self.pairs.is_built() {
