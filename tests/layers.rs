@@ -36,11 +36,12 @@ const LAYERS: &[Layer] = &[
         modules: &["geometry", "motion"],
         may_import: Some(&["inputs"]),
     },
-    // The case file: the tank, the liquid, the model's choices, the motion.
+    // The case file: the tank, the liquid, the model's choices (the kernel shape from the SPH
+    // core among them), the motion.
     Layer {
         name: "case",
         modules: &["case"],
-        may_import: Some(&["tank", "inputs"]),
+        may_import: Some(&["sph", "tank", "inputs"]),
     },
     // The walls take the tank's shape and pose from the tank layer, nothing else from it.
     Layer {
