@@ -194,15 +194,7 @@ impl Figure for Chart<'_> {
                 .label("reference")
                 .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, RED.filled()));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, 15))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        Ok(())
+        draw_legend(&mut chart)
     }
 }
 
@@ -509,6 +501,27 @@ pub fn redraw_sweep(
 }
 
 /// Named curves against one x axis, with vertical marks, the y axis from zero (or below).
+/// The legend of a chart's labelled series, in its upper left corner.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font((FONT, 15))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// A cartesian chart on `area` with its caption, margins and labelled mesh drawn: the frame
 /// shared by the curve and map figures.
 fn framed_chart<'a, DB: DrawingBackend>(
@@ -615,15 +628,7 @@ impl Figure for Curves<'_> {
                     .map_err(|e| e.to_string())?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, 15))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        Ok(())
+        draw_legend(&mut chart)
     }
 }
 

@@ -273,6 +273,23 @@ pub struct SweepFolder {
     _lock: Option<FolderLock>,
 }
 
+/// Refuses the folder `dir` when its `case.toml` (with its motion table) is not the case of
+/// `fingerprint`, naming the folder and both fingerprints.
+fn refuse_another_case(dir: &Path, fingerprint: &str) -> Result<(), SweepError> {
+    let existing = match Case::load(&dir.join("case.toml")) {
+        Ok(stored) => format!("{:016x}", stored.fingerprint()),
+        Err(error) => format!("unreadable: {error}"),
+    };
+    if existing != fingerprint {
+        return Err(SweepError::OtherCase {
+            folder: dir.display().to_string(),
+            existing,
+            requested: fingerprint.to_string(),
+        });
+    }
+    Ok(())
+}
+
 /// Name stem of a frequency's files: ω written exactly (shortest round-trip decimal), so that
 /// two frequencies never share a file.
 fn stem(omega: Real) -> String {
@@ -293,19 +310,8 @@ impl SweepFolder {
         let fingerprint = format!("{:016x}", case.fingerprint());
         std::fs::create_dir_all(dir.join("runs"))
             .map_err(io_error(format!("creating {}", dir.join("runs").display())))?;
-        let case_path = dir.join("case.toml");
-        if case_path.exists() {
-            let existing = match Case::load(&case_path) {
-                Ok(stored) => format!("{:016x}", stored.fingerprint()),
-                Err(error) => format!("unreadable: {error}"),
-            };
-            if existing != fingerprint {
-                return Err(SweepError::OtherCase {
-                    folder: dir.display().to_string(),
-                    existing,
-                    requested: fingerprint,
-                });
-            }
+        if dir.join("case.toml").exists() {
+            refuse_another_case(dir, &fingerprint)?;
         } else {
             write_case_files(dir, case)?;
         }
@@ -321,18 +327,7 @@ impl SweepFolder {
     /// folder that holds another case. Results are still written atomically.
     pub fn open_shared(dir: &Path, case: &Case) -> Result<Self, SweepError> {
         let fingerprint = format!("{:016x}", case.fingerprint());
-        let case_path = dir.join("case.toml");
-        let existing = match Case::load(&case_path) {
-            Ok(stored) => format!("{:016x}", stored.fingerprint()),
-            Err(error) => format!("unreadable: {error}"),
-        };
-        if existing != fingerprint {
-            return Err(SweepError::OtherCase {
-                folder: dir.display().to_string(),
-                existing,
-                requested: fingerprint,
-            });
-        }
+        refuse_another_case(dir, &fingerprint)?;
         Ok(Self {
             dir: dir.to_path_buf(),
             fingerprint,
