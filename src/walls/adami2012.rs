@@ -422,20 +422,8 @@ impl WallModel for DummyWalls {
         kernel: &Kernel,
         tank_point: [Real; 2],
     ) -> Option<Real> {
-        let tank = &self.tank;
-        let [x, y] = tank_point;
-        let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
-        let (bottom, top) = (tank.bottom_above_axis, tank.bottom_above_axis + tank.height);
-        let top_distance = if self.open_top {
-            Real::INFINITY
-        } else {
-            top - y
-        };
-        let nearest = [x - left, right - x, y - bottom, top_distance]
-            .into_iter()
-            .map(Real::abs)
-            .fold(Real::INFINITY, Real::min);
-        if nearest > 0.5 * self.particle_spacing || !self.pairs.is_built() {
+        let (nearest, _, _) = super::nearest_wall(&self.tank, self.open_top, tank_point);
+        if nearest.abs() > 0.5 * self.particle_spacing || !self.pairs.is_built() {
             return None;
         }
         let point = self.pose.to_earth(tank_point);

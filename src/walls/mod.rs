@@ -24,6 +24,25 @@ use adami2012::DummyWalls;
 use particles::BoundaryParticles;
 use repulsive::RepulsiveWalls;
 
+/// The drawn wall of `tank` nearest to the tank point `point`, for the wall probes: its signed
+/// distance (positive inside), its inward normal and the point's coordinate along it. The top
+/// wall counts only when the tank is closed.
+pub fn nearest_wall(tank: &TankShape, open_top: bool, point: [Real; 2]) -> (Real, [Real; 2], Real) {
+    let [x, y] = point;
+    let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
+    let (bottom, top) = (tank.bottom_above_axis, tank.bottom_above_axis + tank.height);
+    let top_distance = if open_top { Real::INFINITY } else { top - y };
+    [
+        (x - left, [1.0, 0.0], y),
+        (right - x, [-1.0, 0.0], y),
+        (y - bottom, [0.0, 1.0], x),
+        (top_distance, [0.0, -1.0], x),
+    ]
+    .into_iter()
+    .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
+    .expect("four walls")
+}
+
 /// What a wall model is set up from: the tank, where its particles go, and the resolution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallSetup {

@@ -154,25 +154,7 @@ impl WallModel for RepulsiveWalls {
         if !self.pairs.is_built() {
             return None;
         }
-        let tank = &self.tank;
-        let [x, y] = tank_point;
-        let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
-        let (bottom, top) = (tank.bottom_above_axis, tank.bottom_above_axis + tank.height);
-        // (distance to the wall, inward normal, coordinate along the wall)
-        let top_distance = if self.open_top {
-            Real::INFINITY
-        } else {
-            top - y
-        };
-        let walls = [
-            (x - left, [1.0, 0.0], y),
-            (right - x, [-1.0, 0.0], y),
-            (y - bottom, [0.0, 1.0], x),
-            (top_distance, [0.0, -1.0], x),
-        ];
-        let (distance, normal, along) = walls
-            .into_iter()
-            .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))?;
+        let (distance, normal, along) = super::nearest_wall(&self.tank, self.open_top, tank_point);
         if distance.abs() > 0.5 * self.particle_spacing {
             return None;
         }
