@@ -143,23 +143,7 @@ impl Figure for Chart<'_> {
             .label_style((FONT, 15))
             .draw()
             .map_err(|e| e.to_string())?;
-        for (label, x) in &self.marks {
-            if *x > x0 && *x < x1 {
-                chart
-                    .draw_series(LineSeries::new(
-                        [(*x, y0), (*x, y1)],
-                        ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
-                    ))
-                    .map_err(|e| e.to_string())?;
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        label.clone(),
-                        (*x, y1 - 0.04 * (y1 - y0)),
-                        (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
-                    )))
-                    .map_err(|e| e.to_string())?;
-            }
-        }
+        draw_marks(&mut chart, &self.marks, (x0, x1), (y0, y1), 0.0)?;
         if let Some((label, line)) = &self.line {
             chart
                 .draw_series(LineSeries::new(line.iter().cloned(), GREEN.stroke_width(2)))
@@ -501,6 +485,43 @@ pub fn redraw_sweep(
 }
 
 /// Named curves against one x axis, with vertical marks, the y axis from zero (or below).
+/// Vertical grey lines at the marks' x inside the chart, each labelled near the top; the k-th
+/// label is lowered by `stagger`·k of the height.
+fn draw_marks<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    marks: &[(String, Real)],
+    (x0, x1): (Real, Real),
+    (y0, y1): (Real, Real),
+    stagger: Real,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    for (k, (label, x)) in marks.iter().enumerate() {
+        if *x > x0 && *x < x1 {
+            chart
+                .draw_series(LineSeries::new(
+                    [(*x, y0), (*x, y1)],
+                    ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
+                ))
+                .map_err(|e| e.to_string())?;
+            let y = y1 - (0.04 + stagger * k as Real) * (y1 - y0);
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label.clone(),
+                    (*x, y),
+                    (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}
+
 /// The legend of a chart's labelled series, in its upper left corner.
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<
@@ -591,25 +612,8 @@ impl Figure for Curves<'_> {
         let (x0, x1) = range_of(points().map(|p| p.0));
         let (y0, y1) = range_of(points().map(|p| p.1).chain(std::iter::once(0.0)));
         let mut chart = framed_chart(area, self.title, self.labels, (x0, x1), (y0, y1))?;
-        for (k, (label, x)) in self.marks.iter().enumerate() {
-            if *x > x0 && *x < x1 {
-                chart
-                    .draw_series(LineSeries::new(
-                        [(*x, y0), (*x, y1)],
-                        ShapeStyle::from(&RGBColor(150, 150, 150)).stroke_width(1),
-                    ))
-                    .map_err(|e| e.to_string())?;
-                // Labels staggered down the top, so that two close marks stay readable.
-                let y = y1 - (0.04 + 0.05 * k as Real) * (y1 - y0);
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        label.clone(),
-                        (*x, y),
-                        (FONT, 14).into_font().color(&RGBColor(90, 90, 90)),
-                    )))
-                    .map_err(|e| e.to_string())?;
-            }
-        }
+        // Labels staggered down the top, so that two close marks stay readable.
+        draw_marks(&mut chart, self.marks, (x0, x1), (y0, y1), 0.05)?;
         for (k, (label, curve)) in self.curves.iter().enumerate() {
             let colour = CURVE_COLOURS[k % CURVE_COLOURS.len()];
             chart
