@@ -645,12 +645,6 @@ fn validated_frequency_case(
     Ok(frequency_case)
 }
 
-/// First-harmonic amplitude (N·m) of the tank moment if the liquid stayed at rest relative to
-/// the tank (`Case::quasi_static_amplitude`).
-pub fn quasi_static_amplitude(case: &Case) -> Real {
-    case.quasi_static_amplitude()
-}
-
 /// Keeps the particle state at the last up-crossing through zero and the last maximum of the
 /// phase reference (the roll angle θ, or a sway or heave case's displacement).
 struct SurfaceCapture {
@@ -885,7 +879,7 @@ fn run_one(
     observer: &dyn SweepObserver,
 ) -> Result<FrequencyResult, SweepError> {
     let (run_case, window) = frequency_case(case, omega, window_scale);
-    let quasi_static = quasi_static_amplitude(&run_case);
+    let quasi_static = run_case.quasi_static_amplitude();
     let end = run_case.motion.periods * run_case.period();
     observer.started(omega, end);
     let series_path = folder.series_path(omega);

@@ -68,8 +68,7 @@ fn test_ship(case: &Case) -> ShipSection {
     let omega_n = case.first_sloshing_frequency() / TANK_SCALE.sqrt();
     let mut six = case.clone();
     six.motion.roll_amplitude_deg = 6.0;
-    let quasi_static =
-        slosh::sweep::quasi_static_amplitude(&six) / six.roll_amplitude() * TANK_SCALE.powi(4);
+    let quasi_static = six.quasi_static_amplitude() / six.roll_amplitude() * TANK_SCALE.powi(4);
     let restoring = 20.0 * quasi_static;
     let inertia = restoring / (omega_n * omega_n);
     let linear_damping = 0.02 * 2.0 * (restoring * inertia).sqrt();
@@ -226,7 +225,7 @@ fn the_real_tank_moment_tends_to_the_quasi_static_one_and_damps_the_resonance() 
         let mut case = s.case.clone();
         case.motion.roll_amplitude_deg = amplitude;
         let theta_a = case.roll_amplitude();
-        let quasi_static = slosh::sweep::quasi_static_amplitude(&case) / theta_a;
+        let quasi_static = case.quasi_static_amplitude() / theta_a;
         let (k, _) = table.per_radian(lowest, theta_a).unwrap();
         // 5% and 5°: the bounds of tests/sweep.rs at 0.1 ω_1, where the dynamic part of the
         // moment is about (0.1)² = 1% of the static one.
