@@ -193,6 +193,10 @@ enum Command {
         /// omitted.
         #[arg(long)]
         kernel: Option<slosh::sph::kernel::KernelShape>,
+        /// δ of the density diffusion in every case (`sph.density_diffusion`; 0.1 is Molteni &
+        /// Colagrossi's); each case's own (none) when omitted.
+        #[arg(long)]
+        diffusion: Option<Real>,
         /// Output folder.
         #[arg(long, default_value = "slosh-validation")]
         out: PathBuf,
@@ -418,12 +422,17 @@ fn dispatch(cli: Cli) -> Result<()> {
             refine,
             walls,
             kernel,
+            diffusion,
             out,
         } => validate(
             only.as_deref(),
             list,
             refine,
-            (walls, kernel),
+            &slosh::validate::ModelOverride {
+                walls,
+                kernel,
+                density_diffusion: diffusion,
+            },
             &out,
             allow_large,
         ),
@@ -1224,7 +1233,7 @@ fn validate(
     only: Option<&str>,
     list: bool,
     refine: Real,
-    (walls, kernel): (Option<WallKind>, Option<slosh::sph::kernel::KernelShape>),
+    model: &slosh::validate::ModelOverride,
     out: &Path,
     allow_large: bool,
 ) -> Result<()> {
@@ -1250,24 +1259,13 @@ fn validate(
     };
     let cases: Vec<_> = cases
         .into_iter()
-        .map(|c| {
-            let c = c.refined(refine);
-            let c = match walls {
-                Some(walls) => c.with_walls(walls),
-                None => c,
-            };
-            match kernel {
-                Some(kernel) => c.with_kernel(kernel),
-                None => c,
-            }
-        })
+        .map(|c| c.refined(refine).with_model(model))
         .collect();
     for c in &cases {
         c.case.validate().with_context(|| {
             format!(
-                "--refine {refine}{}{} leaves validation case {} invalid",
-                walls.map_or(String::new(), |w| format!(" --walls {}", w.name())),
-                kernel.map_or(String::new(), |k| format!(" --kernel {}", k.name())),
+                "--refine {refine}{} leaves validation case {} invalid",
+                model.flags(),
                 c.name
             )
         })?;

@@ -140,17 +140,52 @@ impl ValidationCase {
         self
     }
 
-    /// The case with another wall model (`sph.walls`), to set the models side by side.
-    pub fn with_walls(mut self, walls: crate::case::WallKind) -> Self {
-        self.case.sph.walls = walls;
+    /// The case with the model choices of `model` in place of its own, to set the models side
+    /// by side.
+    pub fn with_model(mut self, model: &ModelOverride) -> Self {
+        let sph = &mut self.case.sph;
+        if let Some(walls) = model.walls {
+            sph.walls = walls;
+        }
+        if let Some(kernel) = model.kernel {
+            // At the kernel's own default h/dp.
+            sph.kernel = kernel;
+            sph.smoothing_ratio = None;
+        }
+        if let Some(delta) = model.density_diffusion {
+            sph.density_diffusion = delta;
+        }
         self
     }
+}
 
-    /// The case with another kernel (`sph.kernel`) at that kernel's default h/dp.
-    pub fn with_kernel(mut self, kernel: crate::sph::kernel::KernelShape) -> Self {
-        self.case.sph.kernel = kernel;
-        self.case.sph.smoothing_ratio = None;
-        self
+/// Model choices laid over every case of the suite (`slosh validate --walls --kernel
+/// --diffusion`); None keeps each case's own (the paper's).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ModelOverride {
+    /// `sph.walls`.
+    pub walls: Option<crate::case::WallKind>,
+    /// `sph.kernel`, at its default h/dp.
+    pub kernel: Option<crate::sph::kernel::KernelShape>,
+    /// `sph.density_diffusion` (δ).
+    pub density_diffusion: Option<Real>,
+}
+
+impl ModelOverride {
+    /// The overrides as the command-line flags that set them (" --walls dummy …"), empty when
+    /// none.
+    pub fn flags(&self) -> String {
+        let mut flags = String::new();
+        if let Some(w) = self.walls {
+            flags += &format!(" --walls {}", w.name());
+        }
+        if let Some(k) = self.kernel {
+            flags += &format!(" --kernel {}", k.name());
+        }
+        if let Some(d) = self.density_diffusion {
+            flags += &format!(" --diffusion {d}");
+        }
+        flags
     }
 }
 
@@ -190,7 +225,7 @@ pub fn suite() -> Vec<ValidationCase> {
         ),
     ];
     let h = 0.3;
-    let mut lobovsky = dam_break(1.61, 0.6, h, 60.0, 0.6);
+    let mut lobovsky = dam_break(1.61, 0.6, h, 60.0, 4.0 * h);
     // The paper's f = 0.01 c_s² cannot stop the impact jet (about twice √(2gH)) within the
     // kernel range 2h: particles reach the wall and Δt_3 collapses. 4× stops it in 0.75h.
     lobovsky.sph.boundary_force_coefficient = 0.04;
@@ -229,7 +264,7 @@ pub fn suite() -> Vec<ValidationCase> {
             .collect(),
     });
     let hb = 0.3;
-    let mut buchner = dam_break(5.366 * hb, 2.0 * hb, hb, 60.0, 2.0 * hb);
+    let mut buchner = dam_break(5.366 * hb, 2.0 * hb, hb, 60.0, 4.0 * hb);
     buchner.sph.boundary_force_coefficient = 0.04;
     buchner.probes = vec![ProbeSection {
         name: "wall".into(),

@@ -137,7 +137,7 @@ fn sway_sloshing_elevation_follows_faltinsen() {
 
 #[test]
 fn every_case_is_valid_with_either_wall_model_and_kernel() {
-    // `slosh validate --walls --kernel` sets the models side by side: each case must accept
+    // `slosh validate --walls --kernel --diffusion` sets the models side by side: each case must accept
     // them. (The repulsive walls with Wendland's h = 2 dp cannot hold the dam-break columns and
     // are refused with their numbers: their force falls as 1/h.)
     use slosh::case::WallKind;
@@ -152,9 +152,13 @@ fn every_case_is_valid_with_either_wall_model_and_kernel() {
         for case in suite() {
             let name = case.name;
             for &kernel in kernels {
+                let model = slosh::validate::ModelOverride {
+                    walls: Some(walls),
+                    kernel: Some(kernel),
+                    density_diffusion: Some(0.1),
+                };
                 case.clone()
-                    .with_walls(walls)
-                    .with_kernel(kernel)
+                    .with_model(&model)
                     .case
                     .validate()
                     .unwrap_or_else(|e| panic!("{name} with {walls:?} walls, {kernel:?}: {e}"));
