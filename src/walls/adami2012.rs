@@ -164,8 +164,12 @@ impl DummyWalls {
         let pi = self
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
+        // No tension at the wall, from the fluid's side either: a wall pair only pushes. A
+        // fluid particle in tension (a stretched jet tip running up a wall, ρ 7% below ρ0)
+        // would otherwise be pulled into the band by every wall particle it sees.
+        let fluid_term = i.pressure_term.max(0.0);
         (
-            self.mass * (i.pressure_term + self.pressure_term[a] + pi) * grad,
+            self.mass * (fluid_term + self.pressure_term[a] + pi) * grad,
             dx,
             dy,
         )
@@ -433,8 +437,8 @@ impl WallModel for DummyWalls {
 
     /// On a wall (within dp/2 of it): the extrapolated wall pressure of eq. (27) evaluated at
     /// the probe point itself on the wall, from the fluid particles within 2h of it and the
-    /// tank's acceleration there: what a flush sensor reads, the wall particles' pressure field
-    /// at the wall face. None off the walls, or with no fluid particle within 2h (dry).
+    /// tank's acceleration there, floored at zero like theirs: what a flush sensor reads, the
+    /// wall particles' pressure field at the wall face. None off the walls, or with no fluid particle within 2h (dry).
     fn wall_pressure(
         &self,
         fluid: &FluidParticles,
@@ -461,7 +465,10 @@ impl WallModel for DummyWalls {
             rho_rx += fluid.density[i] * rx * w;
             rho_ry += fluid.density[i] * ry * w;
         }
-        (weight > 0.0).then(|| (pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight)
+        // Floored at zero as the wall particles' own pressure is: the wall carries no tension,
+        // so a sensor on it reads none.
+        (weight > 0.0)
+            .then(|| ((pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight).max(0.0))
     }
 }
 
