@@ -185,6 +185,15 @@ pub struct SphSection {
     /// default, so that the existing cases keep their text and fingerprint.
     #[serde(default, skip_serializing_if = "WallKind::is_repulsive")]
     pub walls: WallKind,
+    /// The slip condition of the dummy walls (see `WallSlip`): `"free"` (the default: only the
+    /// normal relative velocity enters the artificial viscosity) or `"no-slip"` (the wall's
+    /// velocity in the viscosity is ṽ_w = 2 v_w − v̂_w, v̂_w the Shepard average of the fluid
+    /// velocities, Adami, Hu & Adams 2012, J. Comput. Phys. 231, 7057-7075, eqs. 22-23).
+    /// Only with `walls = "dummy"`: the repulsive walls have no viscous term, and a case asking
+    /// them for no-slip is refused. Left out of the TOML when it is the default, so that the
+    /// existing cases keep their text and fingerprint.
+    #[serde(default, skip_serializing_if = "WallSlip::is_free")]
+    pub wall_slip: WallSlip,
     /// δ of the δ-SPH density diffusion in the continuity equation (Molteni & Colagrossi 2009,
     /// Comput. Phys. Commun. 180, 861-872: D_a = δ h c_s Σ_b ψ_ab·∇_a W_ab V_b, fluid pairs
     /// only; `sph::diffusion`); 0.1 is their value. Absent or 0: off, the paper's eq. (4)
@@ -277,6 +286,53 @@ impl std::str::FromStr for WallKind {
             other => Err(format!(
                 "unknown wall model `{other}`: repulsive or dummy (adami2012)"
             )),
+        }
+    }
+}
+
+/// The slip condition of the dummy walls (`sph.wall_slip`), after Adami, Hu & Adams 2012
+/// (`walls::adami2012`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallSlip {
+    /// Free slip: only the normal part of the liquid's velocity relative to the wall enters the
+    /// artificial viscosity, which damps the approach to a wall and not a slide along it.
+    #[default]
+    Free,
+    /// No slip (Adami et al. 2012, eqs. 22-23): each wall particle's velocity in the viscosity
+    /// is ṽ_w = 2 v_w − v̂_w, the rigid velocity v_w mirrored about the Shepard-smoothed fluid
+    /// velocity v̂_w around it, and the full relative velocity enters Π: the artificial
+    /// viscosity then drags the liquid along the wall as a kinematic viscosity would.
+    NoSlip,
+}
+
+impl WallSlip {
+    /// The case-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            WallSlip::Free => "free",
+            WallSlip::NoSlip => "no-slip",
+        }
+    }
+
+    /// Whether this is the default, free slip.
+    pub fn is_free(&self) -> bool {
+        *self == WallSlip::Free
+    }
+
+    /// Every condition, in the order the docs list them.
+    pub const ALL: [WallSlip; 2] = [WallSlip::Free, WallSlip::NoSlip];
+}
+
+impl std::str::FromStr for WallSlip {
+    type Err = String;
+
+    /// The case-file spellings, for the command line.
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "free" => Ok(WallSlip::Free),
+            "no-slip" => Ok(WallSlip::NoSlip),
+            other => Err(format!("unknown wall slip `{other}`: free or no-slip")),
         }
     }
 }
@@ -740,7 +796,16 @@ impl Case {
         self.validate_regions()?;
         self.validate_table()?;
         match s.walls {
-            WallKind::Repulsive => self.validate_repulsive_load()?,
+            WallKind::Repulsive => {
+                if s.wall_slip != WallSlip::Free {
+                    return Err(CaseError::Invalid {
+                        field: "sph.wall_slip",
+                        value: format!("\"{}\"", s.wall_slip.name()),
+                        allowed: "must be \"free\" with sph.walls = \"repulsive\": the repulsive walls push the liquid along their normal only and have no viscous term to make a no-slip wall; use sph.walls = \"dummy\"".into(),
+                    });
+                }
+                self.validate_repulsive_load()?
+            }
             WallKind::Dummy => {
                 if s.boundary_placement == BoundaryPlacement::OnWall {
                     return Err(CaseError::Invalid {

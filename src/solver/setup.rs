@@ -80,7 +80,9 @@ impl Simulation {
                 &setup,
                 case.sph.boundary_force_coefficient,
             )),
-            WallKind::Dummy => Walls::Dummy(DummyWalls::for_tank(&setup, &physics)),
+            WallKind::Dummy => {
+                Walls::Dummy(DummyWalls::for_tank(&setup, &physics, case.sph.wall_slip))
+            }
         };
         let fluid = initial_lattice(case, &eos);
         let n = fluid.len();

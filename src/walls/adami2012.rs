@@ -19,11 +19,23 @@
 //! eq. 8). The wall particles then enter the Delorme paper's sums as fluid neighbours of
 //! volume dp² and mass m_w = ρ0·dp²: the continuity equation (eq. 4) with their rigid-body
 //! velocity v_w, the momentum equation (eq. 5) with their p_w, ρ_w, and the artificial
-//! viscosity (eqs. 6-7) with only the normal part of the relative velocity, ((v_i − v_w)·n_w) n_w
-//! (n_w the wall particle's band normal). That is the free-slip choice: Π damps the liquid's
-//! approach to the wall and not a slide along it; the no-slip velocity of eq. (23),
-//! ṽ_w = 2 v_w − v̂_w (v̂_w the Shepard average of the fluid velocities, eq. 22), is not used
-//! (the paper's liquid has no physical viscosity to make a no-slip wall meaningful). The pair
+//! viscosity (eqs. 6-7) with a wall velocity that `sph.wall_slip` chooses:
+//!
+//! - `"free"` (the default): only the normal part of the relative velocity,
+//!   ((v_i − v_w)·n_w) n_w (n_w the wall particle's band normal). Π damps the liquid's approach
+//!   to the wall and not a slide along it (the paper's liquid has no physical viscosity to
+//!   make a no-slip wall meaningful).
+//! - `"no-slip"`: the full relative velocity v_i − ṽ_w with the no-slip wall velocity of
+//!   eq. (23), ṽ_w = 2 v_w − v̂_w, v̂_w = Σ_f v_f W_wf / Σ_f W_wf the Shepard average of the
+//!   fluid velocities around the wall particle (eq. 22; the viscous term's velocities, summed
+//!   in the same pass as eq. 27's), so that the velocity extrapolated into the wall is the
+//!   fluid's mirrored about v_w and the liquid's relative velocity vanishes at the wall face. A
+//!   wall particle without fluid neighbours keeps v_w. The artificial viscosity then acts on
+//!   a slide along the wall as a kinematic viscosity would (`tests/wall_slip.rs` against
+//!   Stokes' first problem). The paper applies eq. (23) to its physical viscous term; here it
+//!   enters Monaghan's Π, the model's only viscosity.
+//!
+//! The continuity equation keeps the rigid v_w with either. The pair
 //! term stays central, so the balances below hold. The extrapolated pressure is floored at
 //! zero (a departure from eq. 27: where the free surface meets a wall it can turn negative, and
 //! a wall in tension pulls the contact line's particles into its band).
@@ -37,6 +49,7 @@
 use super::pairs::WallPairs;
 use super::particles::BoundaryParticles;
 use super::{FluidSide, TankInstant, WallModel, WallSetup};
+use crate::case::WallSlip;
 use crate::geometry::TankShape;
 use crate::motion::Pose;
 use crate::sph::eos::Tait;
@@ -90,8 +103,15 @@ pub struct DummyWalls {
     density: Vec<Real>,
     /// p_w/ρ_w², the wall particle's pressure term in eq. (5).
     pressure_term: Vec<Real>,
-    /// Scratch sums of eq. (27): Σ W, Σ p W, Σ ρ r_wf W (x, y).
-    sums: Vec<[Real; 4]>,
+    /// The slip condition of the viscous term (`sph.wall_slip`).
+    slip: WallSlip,
+    /// Each wall particle's velocity in the viscous term with no slip, ṽ_w = 2 v_w − v̂_w
+    /// (eq. 23), x (m/s); v_w where the particle has no fluid neighbour. Unused with free slip.
+    no_slip_vx: Vec<Real>,
+    /// y (m/s).
+    no_slip_vy: Vec<Real>,
+    /// Scratch sums of eqs. (27) and (22): Σ W, Σ p W, Σ ρ r_wf W (x, y), Σ v W (x, y).
+    sums: Vec<[Real; 6]>,
     motion: RigidMotion,
     /// The tank's pose at the current placement.
     pose: Pose,
@@ -110,8 +130,9 @@ pub struct DummyWalls {
 
 impl DummyWalls {
     /// The dummy walls of `setup`'s tank as drawn (the wall rectangle is not used: the band lies
-    /// behind the drawn walls), with the fluid's kernel, equation of state and viscosity.
-    pub fn for_tank(setup: &WallSetup, physics: &FluidPhysics) -> Self {
+    /// behind the drawn walls), with the fluid's kernel, equation of state and viscosity, and the
+    /// slip condition `slip` of the viscous term.
+    pub fn for_tank(setup: &WallSetup, physics: &FluidPhysics, slip: WallSlip) -> Self {
         let (particles, cell) = dummy_lattice(
             &setup.tank,
             setup.particle_spacing,
@@ -127,7 +148,10 @@ impl DummyWalls {
             pressure: vec![0.0; n],
             density: vec![eos.reference_density; n],
             pressure_term: vec![0.0; n],
-            sums: vec![[0.0; 4]; n],
+            slip,
+            no_slip_vx: vec![0.0; n],
+            no_slip_vy: vec![0.0; n],
+            sums: vec![[0.0; 6]; n],
             motion: RigidMotion::default(),
             pose: Pose::UPRIGHT,
             mass: eos.reference_density * cell,
@@ -147,6 +171,16 @@ impl DummyWalls {
         &self.pressure
     }
 
+    /// Each wall particle's velocity in the viscous term (m/s, x and y) from the last force
+    /// pass: its rigid-body velocity v_w with free slip, ṽ_w = 2 v_w − v̂_w (eq. 23) with no
+    /// slip.
+    pub fn viscous_velocities(&self) -> [&[Real]; 2] {
+        match self.slip {
+            WallSlip::Free => [&self.vx, &self.vy],
+            WallSlip::NoSlip => [&self.no_slip_vx, &self.no_slip_vy],
+        }
+    }
+
     /// The pair term of wall particle a on the fluid particle `i`: the acceleration of i is
     /// −coefficient·(x_i − x_a), so the force of a on i is −m_i·coefficient·(x_i − x_a).
     /// Returns the coefficient and the distance vector; zero beyond 2h.
@@ -156,11 +190,18 @@ impl DummyWalls {
         let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
         let r2 = dx * dx + dy * dy;
         let grad = self.gradients.at(r2);
-        // Free slip: only the relative velocity along the wall particle's normal enters Π
-        // (eq. 6), so Π damps the approach to the wall and not a slide along it.
-        let (nx, ny) = (b.nx[a], b.ny[a]);
-        let normal_velocity = (i.vx - self.vx[a]) * nx + (i.vy - self.vy[a]) * ny;
-        let v_dot_r = normal_velocity * (nx * dx + ny * dy);
+        let v_dot_r = match self.slip {
+            // Free slip: only the relative velocity along the wall particle's normal enters Π
+            // (eq. 6), so Π damps the approach to the wall and not a slide along it.
+            WallSlip::Free => {
+                let (nx, ny) = (b.nx[a], b.ny[a]);
+                let normal_velocity = (i.vx - self.vx[a]) * nx + (i.vy - self.vy[a]) * ny;
+                normal_velocity * (nx * dx + ny * dy)
+            }
+            // No slip: the full velocity relative to the wall's viscous velocity ṽ_w (eq. 23).
+            // Π stays a scalar on the central pair term, so the pair force stays along r_iw.
+            WallSlip::NoSlip => (i.vx - self.no_slip_vx[a]) * dx + (i.vy - self.no_slip_vy[a]) * dy,
+        };
         let pi = self
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
@@ -284,11 +325,14 @@ impl WallModel for DummyWalls {
     }
 
     /// The wall pressures of eq. (27) with the fluid pressures just computed, and their
-    /// densities (eq. 28): one pass over the fluid–wall pairs in a fixed order.
+    /// densities (eq. 28); with no slip also the wall velocities of the viscous term, ṽ_w =
+    /// 2 v_w − v̂_w (eq. 23) with v̂_w the Shepard average of the viscous term's fluid velocities
+    /// (eq. 22). One pass over the fluid–wall pairs in a fixed order.
     fn prepare_forces(&mut self, fluid: &FluidSide<'_>) {
         let f = fluid.particles;
+        let [fluid_vx, fluid_vy] = fluid.velocities;
         for s in &mut self.sums {
-            *s = [0.0; 4];
+            *s = [0.0; 6];
         }
         let b = &self.particles;
         for i in 0..f.len() {
@@ -304,10 +348,12 @@ impl WallModel for DummyWalls {
                 s[1] += f.pressure[i] * w;
                 s[2] += f.density[i] * rx * w;
                 s[3] += f.density[i] * ry * w;
+                s[4] += fluid_vx[i] * w;
+                s[5] += fluid_vy[i] * w;
             }
         }
         for a in 0..b.len() {
-            let [weight, pressure, rho_rx, rho_ry] = self.sums[a];
+            let [weight, pressure, rho_rx, rho_ry, vx_sum, vy_sum] = self.sums[a];
             let p = if weight > 0.0 {
                 let [ax, ay] = self.motion.acceleration_at([b.x[a], b.y[a]]);
                 // (g − a_w)·Σ ρ_f r_wf W_wf with g = (0, −g).
@@ -323,6 +369,16 @@ impl WallModel for DummyWalls {
             self.pressure[a] = p;
             self.density[a] = rho;
             self.pressure_term[a] = p / (rho * rho);
+            // Eq. (23) with eq. (22)'s v̂_w = Σ v_f W / Σ W; a wall particle without fluid
+            // neighbours (it has no pair term either) keeps its rigid velocity.
+            (self.no_slip_vx[a], self.no_slip_vy[a]) = if weight > 0.0 {
+                (
+                    2.0 * self.vx[a] - vx_sum / weight,
+                    2.0 * self.vy[a] - vy_sum / weight,
+                )
+            } else {
+                (self.vx[a], self.vy[a])
+            };
         }
     }
 
@@ -402,8 +458,8 @@ impl WallModel for DummyWalls {
     }
 
     /// The reactions of the pair forces of eq. (5) on each wall particle (those eq. 12 sums),
-    /// with the fluid's own velocities in the viscosity and the wall pressures of the last
-    /// force pass.
+    /// with the fluid's own velocities in the viscosity and the wall pressures and (no slip) wall
+    /// velocities ṽ_w of the last force pass, as `add_forces` used them.
     fn forces_on_wall_particles(&self, fluid: &FluidParticles) -> Vec<[Real; 2]> {
         let mut forces = vec![[0.0; 2]; self.particles.len()];
         if !self.pairs.is_built() {
