@@ -171,16 +171,6 @@ impl DummyWalls {
         &self.pressure
     }
 
-    /// Each wall particle's velocity in the viscous term (m/s, x and y) from the last force
-    /// pass: its rigid-body velocity v_w with free slip, ṽ_w = 2 v_w − v̂_w (eq. 23) with no
-    /// slip.
-    pub fn viscous_velocities(&self) -> [&[Real]; 2] {
-        match self.slip {
-            WallSlip::Free => [&self.vx, &self.vy],
-            WallSlip::NoSlip => [&self.no_slip_vx, &self.no_slip_vy],
-        }
-    }
-
     /// The pair term of wall particle a on the fluid particle `i`: the acceleration of i is
     /// −coefficient·(x_i − x_a), so the force of a on i is −m_i·coefficient·(x_i − x_a).
     /// Returns the coefficient and the distance vector; zero beyond 2h.
