@@ -1,6 +1,6 @@
 //! Every bad case value is refused with a message naming the field and the value.
 
-use slosh::case::{Case, CaseError, DEFAULT_CASE_TOML};
+use slosh::case::{Case, CaseError, WallSlip, DEFAULT_CASE_TOML};
 
 /// The default case with `line` (a `key = value` of the default file) replaced by `new`.
 fn with(old: &str, new: &str) -> String {
@@ -214,4 +214,38 @@ fn density_diffusion_values() {
     assert!(!plain.sph.density_diffusion_hydrostatic);
     assert_eq!(Case::from_toml(&plain.to_toml()).unwrap(), plain);
     assert_ne!(plain.fingerprint(), on.fingerprint());
+}
+
+#[test]
+fn wall_slip_values() {
+    let field = |walls: &str, slip: &str| {
+        format!("integrator = \"leapfrog\"\nwalls = \"{walls}\"\nwall_slip = \"{slip}\"")
+    };
+    // The repulsive walls have no viscous term to make a no-slip wall: refused, naming both.
+    let message = error_of(&with("integrator =", &field("repulsive", "no-slip")));
+    assert!(
+        message.contains("sph.wall_slip")
+            && message.contains("\"no-slip\"")
+            && message.contains("repulsive"),
+        "{message}"
+    );
+    let unknown = error_of(&with("integrator =", &field("dummy", "sticky")));
+    assert!(
+        unknown.contains("wall_slip") && unknown.contains("sticky") && unknown.contains("no-slip"),
+        "{unknown}"
+    );
+    let no_slip = Case::from_toml(&with("integrator =", &field("dummy", "no-slip"))).unwrap();
+    assert_eq!(no_slip.sph.wall_slip, WallSlip::NoSlip);
+    assert_eq!(Case::from_toml(&no_slip.to_toml()).unwrap(), no_slip);
+    // "free" written out is the default: the same case, text and fingerprint.
+    let free = Case::from_toml(&with("integrator =", &field("repulsive", "free"))).unwrap();
+    let default = Case::from_toml(DEFAULT_CASE_TOML).unwrap();
+    assert_eq!(free, default);
+    assert_eq!(free.fingerprint(), default.fingerprint());
+    assert!(!default.to_toml().contains("wall_slip"));
+    assert_ne!(no_slip.fingerprint(), default.fingerprint());
+    for slip in WallSlip::ALL {
+        assert_eq!(slip.name().parse::<WallSlip>(), Ok(slip));
+    }
+    assert!("sticky".parse::<WallSlip>().unwrap_err().contains("sticky"));
 }
