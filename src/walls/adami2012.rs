@@ -30,10 +30,12 @@
 //!   fluid velocities around the wall particle (eq. 22; the viscous term's velocities, summed
 //!   in the same pass as eq. 27's), so that the velocity extrapolated into the wall is the
 //!   fluid's mirrored about v_w and the liquid's relative velocity vanishes at the wall face. A
-//!   wall particle without fluid neighbours keeps v_w. The artificial viscosity then acts on
-//!   a slide along the wall as a kinematic viscosity would (`tests/wall_slip.rs` against
-//!   Stokes' first problem). The paper applies eq. (23) to its physical viscous term; here it
-//!   enters Monaghan's Π, the model's only viscosity.
+//!   wall particle without fluid neighbours keeps v_w. The artificial viscosity is meant to
+//!   act on a slide along the wall as a kinematic viscosity; against Stokes' first problem
+//!   (`tests/wall_slip.rs`, ignored as failing) it drags too much: 1.53 times Stokes'
+//!   momentum, and free slip 0.37 times it, where it should give none. The paper applies
+//!   eq. (23) to its physical viscous term; here it enters Monaghan's Π, the model's only
+//!   viscosity.
 //!
 //! The continuity equation keeps the rigid v_w with either. The pair
 //! term stays central, so the balances below hold. The extrapolated pressure is floored at
