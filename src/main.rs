@@ -1277,6 +1277,7 @@ fn validate(
         )?;
     }
     let mut report = slosh::validate::Report::new(out)?;
+    let mut failed = Vec::new();
     for c in &cases {
         let bar = ProgressBar::new_spinner();
         bar.set_message(format!("validating {}", c.name));
@@ -1284,7 +1285,16 @@ fn validate(
         let started = Instant::now();
         let result = slosh::validate::run_validation(c);
         bar.finish_and_clear();
-        let simulated = result.with_context(|| format!("validation case {}", c.name))?;
+        let simulated = match result {
+            Ok(simulated) => simulated,
+            Err(error) => {
+                let error = format!("{:#}", anyhow::Error::new(error));
+                say!("{:<22} failed: {error}", c.name);
+                report.add_failure(c, &error);
+                failed.push(c.name);
+                continue;
+            }
+        };
         let wall = started.elapsed().as_secs_f64();
         for row in report.add(c, &simulated, wall)? {
             say!(
@@ -1300,5 +1310,13 @@ fn validate(
     }
     let index = report.finish()?;
     say!("report: {}", index.display());
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} validation cases stopped: {} (the report has the others)",
+            failed.len(),
+            cases.len(),
+            failed.join(", ")
+        );
+    }
     Ok(())
 }

@@ -628,6 +628,27 @@ impl Report {
         Ok(rows)
     }
 
+    /// Records a case whose simulation stopped with `error`: a `failed` row per comparison in
+    /// `validation.csv` (no value), and the error in the index, so that one failing case does
+    /// not hide the others' results.
+    pub fn add_failure(&mut self, case: &ValidationCase, error: &str) {
+        let error = error.replace(['\n', ','], " ");
+        for comparison in &case.comparisons {
+            self.csv.push_str(&format!(
+                "{},{},{},failed: {},,0,\n",
+                case.name, comparison.name, comparison.data_file, error
+            ));
+            self.table.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td><td>failed</td><td>0</td></tr>\n",
+                case.name, comparison.name
+            ));
+        }
+        self.sections.push_str(&format!(
+            "<h2>{}</h2>\n<p>{}</p>\n<p><strong>The simulation stopped:</strong> {}</p>\n",
+            case.name, case.title, error
+        ));
+    }
+
     /// Writes `validation.csv` and `index.html`; returns the path of the latter.
     pub fn finish(self) -> Result<PathBuf, ValidationReportError> {
         let mut html = String::from(

@@ -166,3 +166,34 @@ fn every_case_is_valid_with_either_wall_model_and_kernel() {
         }
     }
 }
+
+#[test]
+fn a_case_that_stops_is_reported_as_failed_and_the_others_are_kept() {
+    // A stopped simulation leaves a `failed` row with its error and no value, so that the
+    // report of the other cases is not lost and a reader cannot take an empty value for a
+    // result.
+    let out = common::scratch("validate-failure");
+    let suite = suite();
+    let mut report = slosh::validate::Report::new(&out).unwrap();
+    let lobovsky = suite.iter().find(|c| c.name == "lobovsky").unwrap();
+    report.add_failure(
+        lobovsky,
+        "at t = 0.5 s fluid particle 7 left the tank,\nsomewhere",
+    );
+    report.finish().unwrap();
+    let csv = std::fs::read_to_string(out.join("validation.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), lobovsky.comparisons.len(), "{csv}");
+    for row in &rows {
+        assert_eq!(row.len(), 7, "{csv}");
+        assert_eq!(row[0], "lobovsky");
+        assert!(row[3].starts_with("failed: at t = 0.5 s"), "{csv}");
+        assert!(row[4].is_empty(), "{csv}");
+    }
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("The simulation stopped:"), "{html}");
+}
