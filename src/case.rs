@@ -266,6 +266,14 @@ impl WallKind {
         }
     }
 
+    /// How figure legends name the model.
+    pub fn description(self) -> &'static str {
+        match self {
+            WallKind::Repulsive => "repulsive walls (the paper's)",
+            WallKind::Dummy => "dummy walls",
+        }
+    }
+
     /// Whether this is the default, the paper's repulsive walls.
     pub fn is_repulsive(&self) -> bool {
         *self == WallKind::Repulsive

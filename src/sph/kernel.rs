@@ -45,6 +45,14 @@ impl KernelShape {
             KernelShape::WendlandC2 => "wendland-c2",
         }
     }
+
+    /// How figure legends name the kernel.
+    pub fn description(self) -> &'static str {
+        match self {
+            KernelShape::CubicSpline => "cubic spline",
+            KernelShape::WendlandC2 => "Wendland C2",
+        }
+    }
 }
 
 impl std::str::FromStr for KernelShape {
