@@ -131,6 +131,12 @@ enum Command {
         /// Measured or published points to overlay (CSV: omega, amplitude N·m, phase deg).
         #[arg(long)]
         reference: Option<PathBuf>,
+        /// Another sweep folder of the same tank, liquid and roll (e.g. another wall model):
+        /// its points are drawn as a second SPH series on DIR's amplitude, phase-lag and
+        /// phase-diagram figures, which are rewritten in DIR/figures (OTHER_DIR is only read;
+        /// a later `slosh sweep` or `slosh report` of DIR alone draws DIR's series only).
+        #[arg(long, value_name = "OTHER_DIR")]
+        compare: Option<PathBuf>,
     },
     /// Speed benchmark: the default case rolled at ω_1 for a fixed simulated time at several
     /// resolutions and thread counts, one table row per configuration.
@@ -369,7 +375,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             window_scale,
             allow_large,
         ),
-        Command::Report { dir, reference } => report(&dir, reference.as_deref()),
+        Command::Report {
+            dir,
+            reference,
+            compare,
+        } => report(&dir, reference.as_deref(), compare.as_deref()),
         Command::Study {
             study,
             out,
@@ -1092,15 +1102,20 @@ fn read_reference(path: &Path) -> Result<(String, slosh::report::Reference)> {
     Ok((text, points))
 }
 
+/// The reference points stored in a sweep folder by `slosh sweep --reference` (none if absent).
+fn stored_reference(folder: &slosh::sweep::SweepFolder) -> Result<slosh::report::Reference> {
+    let stored = folder.dir().join("reference.csv");
+    if stored.exists() {
+        Ok(read_reference(&stored)?.1)
+    } else {
+        Ok(slosh::report::Reference::default())
+    }
+}
+
 /// Redraws a locked sweep folder with its stored reference, printing what it wrote.
 fn redraw(folder: &slosh::sweep::SweepFolder, case: &Case) -> Result<()> {
-    let stored = folder.dir().join("reference.csv");
-    let reference = if stored.exists() {
-        read_reference(&stored)?.1
-    } else {
-        slosh::report::Reference::default()
-    };
-    print_redrawn(slosh::report::redraw_sweep(folder, case, &reference)?);
+    let reference = stored_reference(folder)?;
+    print_redrawn(slosh::report::redraw_sweep(folder, case, &reference, None)?);
     Ok(())
 }
 
@@ -1114,7 +1129,8 @@ fn print_redrawn(redrawn: slosh::report::Redrawn) {
     }
 }
 
-fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
+/// An existing sweep folder's case (its `case.toml`) and the folder, locked.
+fn open_sweep_folder(dir: &Path) -> Result<(Case, slosh::sweep::SweepFolder)> {
     let case_path = dir.join("case.toml");
     if !case_path.exists() {
         bail!(
@@ -1125,14 +1141,32 @@ fn report(dir: &Path, reference: Option<&Path>) -> Result<()> {
     let case = load_case(Some(&case_path))
         .with_context(|| format!("{} is not a readable sweep folder", dir.display()))?;
     let folder = slosh::sweep::SweepFolder::open(dir, &case)?;
-    match reference {
-        Some(path) => {
-            let (_, points) = read_reference(path)?;
-            print_redrawn(slosh::report::redraw_sweep(&folder, &case, &points)?);
-            Ok(())
+    Ok((case, folder))
+}
+
+fn report(dir: &Path, reference: Option<&Path>, compare: Option<&Path>) -> Result<()> {
+    if let Some(other) = compare {
+        let same = |path: &Path| std::fs::canonicalize(path).ok();
+        if same(other).is_some() && same(other) == same(dir) {
+            bail!(
+                "--compare {} names the folder being redrawn itself",
+                other.display()
+            );
         }
-        None => redraw(&folder, &case),
     }
+    let (case, folder) = open_sweep_folder(dir)?;
+    let other = compare.map(open_sweep_folder).transpose()?;
+    let reference = match reference {
+        Some(path) => read_reference(path)?.1,
+        None => stored_reference(&folder)?,
+    };
+    let compared = other
+        .as_ref()
+        .map(|(case, folder)| slosh::report::ComparedSweep { folder, case });
+    print_redrawn(slosh::report::redraw_sweep(
+        &folder, &case, &reference, compared,
+    )?);
+    Ok(())
 }
 
 /// Runs each configuration in a child process (so that peak memory is its own) and prints the

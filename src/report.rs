@@ -4,7 +4,7 @@
 use crate::case::Case;
 use crate::geometry::sloshing_frequency;
 use crate::motion::Pose;
-use crate::sweep::{FrequencyResult, Snapshot};
+use crate::sweep::{FrequencyResult, Snapshot, SweepFolder};
 use crate::Real;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -94,12 +94,37 @@ struct Dashed {
     widens_range: bool,
 }
 
+/// One simulated series of a chart: its legend label and points.
+struct SphPoints {
+    label: String,
+    points: Vec<(Real, Real)>,
+}
+
+/// The marker shape of an SPH series.
+#[derive(Clone, Copy)]
+enum Marker {
+    Circle,
+    Square,
+}
+
+/// Colour and marker of the k-th SPH series (cycled): blue circles first, as the single-sweep
+/// figures have always been drawn, then purple squares, apart from the red reference triangles,
+/// the green quasi-static line and the orange linear theory.
+const SPH_STYLES: [(RGBColor, Marker); 2] = [
+    (RGBColor(0, 0, 255), Marker::Circle),
+    (RGBColor(130, 40, 170), Marker::Square),
+];
+
+/// Half the side of a square marker and the radius of a circle one (pixels).
+const MARKER_SIZE: i32 = 4;
+
 /// A scatter-and-line chart of y against x, with vertical marks at the sloshing frequencies.
 struct Chart<'a> {
     title: &'a str,
     x_label: &'a str,
     y_label: &'a str,
-    sph: Vec<(Real, Real)>,
+    /// The simulated series, each joined by a line and drawn in its `SPH_STYLES` style.
+    sph: Vec<SphPoints>,
     reference: Vec<(Real, Real)>,
     line: Option<(&'a str, Vec<(Real, Real)>)>,
     /// A reference drawn dashed in pieces (a theory with poles).
@@ -132,6 +157,7 @@ impl Figure for Chart<'_> {
         let all = self
             .sph
             .iter()
+            .flat_map(|s| s.points.iter())
             .chain(&self.reference)
             .chain(self.line.iter().flat_map(|(_, l)| l.iter()))
             .chain(
@@ -184,22 +210,42 @@ impl Figure for Chart<'_> {
                 .label(*label)
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], GREEN.stroke_width(2)));
         }
-        chart
-            .draw_series(LineSeries::new(
-                self.sph.iter().cloned(),
-                BLUE.stroke_width(1),
-            ))
-            .map_err(|e| e.to_string())?;
-        let markers = if self.markers {
-            self.sph.as_slice()
-        } else {
-            &[]
-        };
-        chart
-            .draw_series(markers.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))
-            .map_err(|e| e.to_string())?
-            .label("SPH (slosh)")
-            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.filled()));
+        for (k, series) in self.sph.iter().enumerate() {
+            let (colour, marker) = SPH_STYLES[k % SPH_STYLES.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    series.points.iter().cloned(),
+                    colour.stroke_width(1),
+                ))
+                .map_err(|e| e.to_string())?;
+            let markers = if self.markers {
+                series.points.as_slice()
+            } else {
+                &[]
+            };
+            let style = colour.filled();
+            let (r, label) = (MARKER_SIZE, series.label.as_str());
+            match marker {
+                Marker::Circle => {
+                    chart
+                        .draw_series(markers.iter().map(|p| Circle::new(*p, r, style)))
+                        .map_err(|e| e.to_string())?
+                        .label(label)
+                        .legend(move |(x, y)| Circle::new((x + 10, y), r, style));
+                }
+                Marker::Square => {
+                    chart
+                        .draw_series(markers.iter().map(|p| {
+                            EmptyElement::at(*p) + Rectangle::new([(-r, -r), (r, r)], style)
+                        }))
+                        .map_err(|e| e.to_string())?
+                        .label(label)
+                        .legend(move |(x, y)| {
+                            Rectangle::new([(x + 10 - r, y - r), (x + 10 + r, y + r)], style)
+                        });
+                }
+            }
+        }
         if !self.reference.is_empty() {
             chart
                 .draw_series(
@@ -238,13 +284,12 @@ struct LinearCurves {
 /// Samples per linear-theory curve.
 const LINEAR_SAMPLES: usize = 600;
 
-/// `Case::linear_theory_response` over the results' ω range; None for a motion it does not
-/// describe or fewer than two frequencies.
-fn linear_theory_curves(case: &Case, results: &[FrequencyResult]) -> Option<LinearCurves> {
+/// `Case::linear_theory_response` from ω = `low` to `high`; None for a motion it does not
+/// describe or an empty range (a single frequency).
+fn linear_theory_curves(case: &Case, (low, high): (Real, Real)) -> Option<LinearCurves> {
     case.linear_theory_response()?;
     let (tank, roll_amplitude) = (case.linear_tank(), case.roll_amplitude());
-    let (low, high) = (results.first()?.omega, results.last()?.omega);
-    if results.len() < 2 || high <= low {
+    if high <= low {
         return None;
     }
     let mut amplitude: Pieces = vec![Vec::new()];
@@ -301,11 +346,67 @@ fn chart_files(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, ReportError> 
     both_formats(stem, SIZE, chart)
 }
 
-/// Draws the amplitude, phase-lag and phase-diagram figures into `dir`; returns the files.
+/// One sweep's results on the response figures, with the legend label of its SPH model.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepSeries<'a> {
+    /// Legend label (`sph_model_label` of the sweep's case).
+    pub label: &'a str,
+    /// The sweep's results, by increasing ω.
+    pub results: &'a [FrequencyResult],
+}
+
+/// The legend label of a case's SPH series: its wall model, kernel and particle spacing, and the
+/// options that change the model when set (h/dp off the kernel's default, no-slip walls, density
+/// diffusion, particle shifting), e.g. "SPH, dummy walls, Wendland C2, dp = 2.8 mm": two sweeps
+/// of one tank on one figure are told apart by what was simulated.
+pub fn sph_model_label(case: &Case) -> String {
+    let sph = &case.sph;
+    let mut parts = vec![
+        "SPH".to_string(),
+        sph.walls.description().to_string(),
+        sph.kernel.description().to_string(),
+    ];
+    if sph.smoothing_ratio() != sph.kernel.default_smoothing_ratio() {
+        parts.push(format!("h/dp = {}", sph.smoothing_ratio()));
+    }
+    if sph.wall_slip != crate::case::WallSlip::Free {
+        parts.push(format!("{} walls", sph.wall_slip.name()));
+    }
+    if sph.density_diffusion != 0.0 {
+        parts.push(format!("δ-SPH δ = {}", sph.density_diffusion));
+    }
+    if sph.particle_shifting != 0.0 {
+        parts.push(format!("shifting A = {}", sph.particle_shifting));
+    }
+    // Millimetres to three decimals, trailing zeros dropped (0.0028 m: "2.8").
+    let millimetres = format!("{:.3}", sph.particle_spacing * 1e3);
+    let millimetres = millimetres.trim_end_matches('0').trim_end_matches('.');
+    parts.push(format!("dp = {millimetres} mm"));
+    parts.join(", ")
+}
+
+/// Each series' (x, y) points of its results.
+fn series_points(
+    sweeps: &[SweepSeries],
+    point: impl Fn(&FrequencyResult) -> (Real, Real),
+) -> Vec<SphPoints> {
+    sweeps
+        .iter()
+        .map(|s| SphPoints {
+            label: s.label.to_string(),
+            points: s.results.iter().map(&point).collect(),
+        })
+        .collect()
+}
+
+/// Draws the amplitude, phase-lag and phase-diagram figures into `dir`, one SPH series per
+/// sweep (the first in blue circles, the next in purple squares); returns the files. The
+/// sloshing marks, the linear theory (over every sweep's ω range) and the quasi-static curve are
+/// `case`'s, drawn once: the sweeps must be of its tank and roll (`curve_differences`).
 pub fn draw_response_figures(
     dir: &Path,
     case: &Case,
-    results: &[FrequencyResult],
+    sweeps: &[SweepSeries],
     reference: &Reference,
 ) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(dir).map_err(|e| ReportError {
@@ -313,18 +414,24 @@ pub fn draw_response_figures(
         message: e.to_string(),
     })?;
     let marks = sloshing_marks(case);
-    let quasi_static: Vec<(Real, Real)> = results
+    let mut quasi_static: Vec<(Real, Real)> = sweeps
         .iter()
+        .flat_map(|s| s.results.iter())
         .map(|r| (r.omega, r.quasi_static_amplitude_nm))
         .collect();
-    let linear = linear_theory_curves(case, results);
+    quasi_static.sort_by(|a, b| a.0.total_cmp(&b.0));
+    quasi_static.dedup_by(|a, b| a.0 == b.0);
+    let linear = match (quasi_static.first(), quasi_static.last()) {
+        (Some(first), Some(last)) => linear_theory_curves(case, (first.0, last.0)),
+        _ => None,
+    };
     let mut files = chart_files(
         &dir.join("amplitude"),
         &Chart {
             title: "Moment amplitude (first harmonic), cf. paper fig. 7",
             x_label: "ω (rad/s)",
             y_label: "moment amplitude (N·m)",
-            sph: results.iter().map(|r| (r.omega, r.amplitude_nm)).collect(),
+            sph: series_points(sweeps, |r| (r.omega, r.amplitude_nm)),
             reference: reference.points.iter().map(|p| (p[0], p[1])).collect(),
             line: Some(("quasi-static", quasi_static)),
             dashed: linear.as_ref().map(|l| Dashed {
@@ -343,7 +450,7 @@ pub fn draw_response_figures(
             title: "Phase lag of the moment behind the roll, cf. paper fig. 6",
             x_label: "ω (rad/s)",
             y_label: "phase lag (degrees)",
-            sph: results.iter().map(|r| (r.omega, r.phase_lag_deg)).collect(),
+            sph: series_points(sweeps, |r| (r.omega, r.phase_lag_deg)),
             reference: reference.points.iter().map(|p| (p[0], p[2])).collect(),
             line: None,
             dashed: linear.map(|l| Dashed {
@@ -362,10 +469,7 @@ pub fn draw_response_figures(
             title: "Phase diagram, cf. paper fig. 8",
             x_label: "M·cos φ, in phase with the roll (N·m)",
             y_label: "M·sin φ, counteracting (N·m)",
-            sph: results
-                .iter()
-                .map(|r| (r.in_phase_nm, r.counteracting_nm))
-                .collect(),
+            sph: series_points(sweeps, |r| (r.in_phase_nm, r.counteracting_nm)),
             reference: reference
                 .points
                 .iter()
@@ -398,7 +502,10 @@ pub fn draw_comparison(
             title,
             x_label: labels.0,
             y_label: labels.1,
-            sph: simulated.to_vec(),
+            sph: vec![SphPoints {
+                label: "SPH (slosh)".to_string(),
+                points: simulated.to_vec(),
+            }],
             reference: measured.to_vec(),
             line: None,
             dashed: None,
@@ -566,21 +673,166 @@ pub enum RedrawError {
     /// The folder holds no result that passes its checks.
     #[error("{0} holds no finished frequency yet")]
     Empty(String),
+    /// The sweep to compare is of another tank or roll than the folder's.
+    #[error(
+        "{other} cannot be drawn on the figures of {folder}: the linear-theory and quasi-static curves are drawn once, so both sweeps must be of the same tank, liquid and roll, and {}",
+        describe_differences(differences, folder, other)
+    )]
+    Incomparable {
+        /// The folder redrawn.
+        folder: String,
+        /// The folder compared with it.
+        other: String,
+        /// The fields that differ.
+        differences: Vec<FieldDifference>,
+    },
+}
+
+/// A case field whose value differs between two cases.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldDifference {
+    /// The field's dotted name in the case file (e.g. `tank.breadth`).
+    pub field: String,
+    /// Its value in the first case, as TOML (`absent` when left out).
+    pub first: String,
+    /// Its value in the second case.
+    pub second: String,
+}
+
+fn describe_differences(differences: &[FieldDifference], first: &str, second: &str) -> String {
+    differences
+        .iter()
+        .map(|d| {
+            format!(
+                "{} is {} in {first} but {} in {second}",
+                d.field, d.first, d.second
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The case fields the curves drawn once on the response figures depend on, by dotted name
+/// with their TOML value: the `tank` and `liquid` sections, the roll amplitude and heel, the
+/// extra harmonic components and the motion table's contents.
+fn curve_fields(case: &Case) -> std::collections::BTreeMap<String, String> {
+    let mut fields = std::collections::BTreeMap::new();
+    let value = |v: toml::Value| v.to_string();
+    for (section, table) in [
+        ("tank", toml::Value::try_from(&case.tank)),
+        ("liquid", toml::Value::try_from(&case.liquid)),
+    ] {
+        if let Ok(toml::Value::Table(table)) = table {
+            for (key, v) in table {
+                fields.insert(format!("{section}.{key}"), value(v));
+            }
+        }
+    }
+    let motion = &case.motion;
+    fields.insert(
+        "motion.roll_amplitude_deg".into(),
+        motion.roll_amplitude_deg.to_string(),
+    );
+    fields.insert("motion.heel_deg".into(), motion.heel_deg.to_string());
+    if let Ok(harmonic) = toml::Value::try_from(&motion.harmonic) {
+        fields.insert("motion.harmonic".into(), value(harmonic));
+    }
+    if let Some(csv) = &case.motion_table_csv {
+        let name = motion.table.as_deref().unwrap_or("table");
+        fields.insert(
+            "motion.table".into(),
+            format!(
+                "{name} (contents {})",
+                crate::case::checksum(csv.as_bytes())
+            ),
+        );
+    }
+    fields
+}
+
+/// The fields of `curve_fields` whose values differ between `first` and `second` (empty: the
+/// two sweeps can share one figure's linear-theory and quasi-static curves).
+pub fn curve_differences(first: &Case, second: &Case) -> Vec<FieldDifference> {
+    let (a, b) = (curve_fields(first), curve_fields(second));
+    let mut names: Vec<&String> = a.keys().chain(b.keys()).collect();
+    names.sort();
+    names.dedup();
+    let shown = |fields: &std::collections::BTreeMap<String, String>, name: &str| {
+        fields.get(name).cloned().unwrap_or_else(|| "absent".into())
+    };
+    names
+        .into_iter()
+        .filter(|name| a.get(*name) != b.get(*name))
+        .map(|name| FieldDifference {
+            field: name.clone(),
+            first: shown(&a, name),
+            second: shown(&b, name),
+        })
+        .collect()
+}
+
+/// Another sweep drawn beside a folder's own on its response figures (`slosh report DIR
+/// --compare OTHER`): its folder and case.
+#[derive(Debug, Clone, Copy)]
+pub struct ComparedSweep<'a> {
+    /// The other sweep's folder.
+    pub folder: &'a SweepFolder,
+    /// Its case.
+    pub case: &'a Case,
+}
+
+/// The compared sweep's legend label and stored results, refusing a sweep of another tank or
+/// roll than `case` (naming the fields) and one with no finished frequency.
+fn compared_results(
+    folder: &SweepFolder,
+    case: &Case,
+    other: ComparedSweep,
+) -> Result<(String, crate::sweep::StoredResults), RedrawError> {
+    let differences = curve_differences(case, other.case);
+    if !differences.is_empty() {
+        return Err(RedrawError::Incomparable {
+            folder: folder.dir().display().to_string(),
+            other: other.folder.dir().display().to_string(),
+            differences,
+        });
+    }
+    let stored = other.folder.stored_results()?;
+    if stored.results.is_empty() {
+        return Err(RedrawError::Empty(other.folder.dir().display().to_string()));
+    }
+    Ok((sph_model_label(other.case), stored))
 }
 
 /// Rewrites `results.csv` and draws every figure of a sweep folder (the response figures with
 /// `reference` overlaid, and the free-surface pictures of the frequencies that kept snapshots).
+/// With `compared`, the response figures also draw that sweep's results as a second series
+/// (its folder is only read); it is refused unless of the same tank and roll as `case`.
 pub fn redraw_sweep(
-    folder: &crate::sweep::SweepFolder,
+    folder: &SweepFolder,
     case: &Case,
     reference: &Reference,
+    compared: Option<ComparedSweep>,
 ) -> Result<Redrawn, RedrawError> {
-    let stored = folder.write_results_csv()?;
+    let other = compared
+        .map(|other| compared_results(folder, case, other))
+        .transpose()?;
+    let mut stored = folder.write_results_csv()?;
     if stored.results.is_empty() {
         return Err(RedrawError::Empty(folder.dir().display().to_string()));
     }
+    let label = sph_model_label(case);
+    let mut sweeps = vec![SweepSeries {
+        label: &label,
+        results: &stored.results,
+    }];
+    if let Some((label, other_stored)) = &other {
+        sweeps.push(SweepSeries {
+            label,
+            results: &other_stored.results,
+        });
+    }
     let figures = folder.dir().join("figures");
-    let mut files = draw_response_figures(&figures, case, &stored.results, reference)?;
+    let mut files = draw_response_figures(&figures, case, &sweeps, reference)?;
     for r in &stored.results {
         for which in ["theta0", "thetamax"] {
             let path = folder.surface_path(r.omega, which);
@@ -592,10 +844,14 @@ pub fn redraw_sweep(
             }
         }
     }
+    let results = stored.results.len();
+    if let Some((_, other_stored)) = other {
+        stored.rejected.extend(other_stored.rejected);
+    }
     Ok(Redrawn {
         results_csv: folder.dir().join("results.csv"),
         figures: files,
-        results: stored.results.len(),
+        results,
         rejected: stored.rejected,
     })
 }
@@ -862,5 +1118,53 @@ impl Figure for Map<'_> {
             .draw_series(self.cells.iter().map(cell))
             .map_err(|e| e.to_string())?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::WallKind;
+    use crate::sph::kernel::KernelShape;
+
+    #[test]
+    fn the_sph_label_names_the_model_and_its_resolution() {
+        let mut case = Case::paper();
+        assert_eq!(
+            sph_model_label(&case),
+            "SPH, repulsive walls (the paper's), cubic spline, dp = 2.8 mm"
+        );
+        case.sph.walls = WallKind::Dummy;
+        case.sph.kernel = KernelShape::WendlandC2;
+        case.sph.smoothing_ratio = None;
+        case.sph.density_diffusion = 0.1;
+        case.sph.particle_spacing = 0.005;
+        assert_eq!(
+            sph_model_label(&case),
+            "SPH, dummy walls, Wendland C2, δ-SPH δ = 0.1, dp = 5 mm"
+        );
+        case.sph.smoothing_ratio = Some(1.5);
+        assert!(sph_model_label(&case).contains("h/dp = 1.5"));
+    }
+
+    #[test]
+    fn only_the_tank_liquid_and_roll_must_agree() {
+        let paper = Case::paper();
+        let mut other = paper.clone();
+        // Another model and resolution: the curves drawn once stay the same.
+        other.sph.walls = WallKind::Dummy;
+        other.sph.particle_spacing = 0.005;
+        other.motion.omega = 4.0;
+        assert_eq!(curve_differences(&paper, &other), Vec::new());
+        other.motion.roll_amplitude_deg = 3.0;
+        other.liquid.depth = 0.04;
+        let fields: Vec<String> = curve_differences(&paper, &other)
+            .into_iter()
+            .map(|d| format!("{} {} {}", d.field, d.first, d.second))
+            .collect();
+        assert_eq!(
+            fields,
+            ["liquid.depth 0.03 0.04", "motion.roll_amplitude_deg 6 3"]
+        );
     }
 }
