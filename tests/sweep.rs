@@ -243,3 +243,71 @@ fn a_sway_case_sweeps_its_sway() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn report_compares_a_second_wall_model_of_the_same_tank() {
+    // Two small sweeps of one tank, the paper's walls and dummy walls with Wendland C2, drawn
+    // on one figure; a sweep of another tank is refused, naming the field.
+    let repulsive = small_case();
+    let mut dummy = small_case();
+    dummy.sph.walls = slosh::case::WallKind::Dummy;
+    dummy.sph.kernel = slosh::sph::kernel::KernelShape::WendlandC2;
+    dummy.sph.smoothing_ratio = None;
+    dummy.validate().unwrap();
+    let dir = scratch("compare");
+    let (first, second) = (dir.join("repulsive"), dir.join("dummy"));
+    for (case, out) in [(&repulsive, &first), (&dummy, &second)] {
+        let folder = SweepFolder::open(out, case).unwrap();
+        run_sweep(case, &[12.0, 14.0], 0.25, &folder, false, &[], &QuietSweep).unwrap();
+    }
+    let svg_of = |name: &str| std::fs::read_to_string(first.join(format!("figures/{name}.svg")));
+    common::slosh_ok(&["report", first.to_str().unwrap()]);
+    let alone = svg_of("amplitude").unwrap();
+    let printed = common::slosh_ok(&[
+        "report",
+        first.to_str().unwrap(),
+        "--compare",
+        second.to_str().unwrap(),
+    ]);
+    let repulsive_label = "SPH, repulsive walls (the paper";
+    let dummy_label = "SPH, dummy walls, Wendland C2, dp = 5 mm";
+    assert!(alone.contains(repulsive_label), "the single sweep's label");
+    assert!(!alone.contains(dummy_label));
+    for name in ["amplitude", "phase_lag", "phase_diagram"] {
+        assert!(printed.contains(&format!("{name}.png")), "{printed}");
+        let png = std::fs::read(first.join(format!("figures/{name}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png is not a PNG");
+        let svg = svg_of(name).unwrap();
+        assert!(svg.contains(repulsive_label), "{name}.svg: first label");
+        assert!(svg.contains(dummy_label), "{name}.svg: second label");
+    }
+    // The second sweep's two points and its legend marker are squares (`<rect`), the first's
+    // stay circles; the linear theory and the quasi-static line are drawn once.
+    let compared = svg_of("amplitude").unwrap();
+    let count = |svg: &str, what: &str| svg.matches(what).count();
+    assert_eq!(count(&compared, "<rect"), count(&alone, "<rect") + 2 + 1);
+    assert_eq!(count(&compared, "<circle"), 2 + 1);
+    assert_eq!(count(&compared, "linear theory at θa"), 1);
+    assert_eq!(count(&compared, "\nquasi-static\n"), 1);
+    // Another tank: refused before drawing, naming the field and both folders.
+    let mut wider = small_case();
+    wider.tank.breadth = 0.3;
+    let other = dir.join("wider");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("case.toml"), wider.to_toml()).unwrap();
+    let refused = common::slosh(&[
+        "report",
+        first.to_str().unwrap(),
+        "--compare",
+        other.to_str().unwrap(),
+    ]);
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(!refused.status.success());
+    assert!(
+        message.contains("tank.breadth is 0.2 in") && message.contains("but 0.3 in"),
+        "{message}"
+    );
+    assert!(message.contains(&other.display().to_string()), "{message}");
+    assert_eq!(svg_of("amplitude").unwrap(), compared, "left as it was");
+    let _ = std::fs::remove_dir_all(&dir);
+}
