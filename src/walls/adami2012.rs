@@ -197,15 +197,12 @@ impl DummyWalls {
         let pi = self
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
-        // No tension at the wall, from the fluid's side either: a wall pair only pushes. A
-        // fluid particle in tension (a stretched jet tip running up a wall, ρ 7% below ρ0)
-        // would otherwise be pulled into the band by every wall particle it sees.
-        let fluid_term = i.pressure_term.max(0.0);
-        (
-            self.mass * (fluid_term + self.pressure_term[a] + pi) * grad,
-            dx,
-            dy,
-        )
+        // No tension at the wall: a wall pair only pushes. A fluid particle in tension (a
+        // stretched jet tip running up a wall, ρ 7% below ρ0) would otherwise be pulled into
+        // the band by every wall particle it sees. The pair's pressure term is floored, not the
+        // fluid's alone, so that a pair that pushes is as Adami et al. have it.
+        let pressure = (i.pressure_term + self.pressure_term[a]).max(0.0);
+        (self.mass * (pressure + pi) * grad, dx, dy)
     }
 }
 
