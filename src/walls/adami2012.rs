@@ -38,9 +38,16 @@
 //!   viscosity.
 //!
 //! The continuity equation keeps the rigid v_w with either. The pair
-//! term stays central, so the balances below hold. The extrapolated pressure is floored at
-//! zero (a departure from eq. 27: where the free surface meets a wall it can turn negative, and
-//! a wall in tension pulls the contact line's particles into its band).
+//! term stays central, so the balances below hold. Two departures from the paper, both "no
+//! tension at the wall":
+//! - the extrapolated pressure is floored at zero (where the free surface meets a wall eq. 27
+//!   can turn negative, and a wall in tension pulls the contact line's particles into its band:
+//!   they left the tank through the side wall within 10 s of a 0.5° heel);
+//! - a wall pair's pressure term p_i/ρ_i² + p_w/ρ_w² is floored at zero, so a wall pair only
+//!   pushes: a dam-break jet tip running up a wall stretches to ρ ≈ 0.93 ρ0, and its own
+//!   tension pulled it into the band through every wall pair it had (Buchner and Lobovsky
+//!   stopped with a particle in the wall). Flooring the fluid's term alone instead cost 8% of
+//!   the 0.5° moment at 2.0 rad/s (docs/fidelity.md).
 //!
 //! Every wall term is a pair force along r_iw, so the load on the tank is exactly the reaction
 //! of what the walls do to the liquid (action equals reaction): the force of wall particle a on
