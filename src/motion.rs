@@ -291,9 +291,43 @@ impl RollSegment {
     }
 }
 
+/// The smooth end of a motion's harmonic components: their envelope is multiplied by
+/// r(t) = 1 − (10u³ − 15u⁴ + 6u⁵), u = (t − start)/duration clamped to [0, 1], the quintic
+/// "smootherstep" whose first and second derivatives vanish at both ends (Perlin 2002,
+/// "Improving noise", SIGGRAPH). The angle, rate and angular acceleration of a harmonic roll
+/// therefore stay continuous through the stop whatever its phase, and the tank is still from
+/// `start + duration` on. The dummy walls read the motion's analytic acceleration, so a stop
+/// with a jump in θ̈ (a table, or a cosine step not at a zero of sin ωt) would kick the liquid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stop {
+    /// When the step-down starts (s).
+    pub start: Real,
+    /// How long it takes (s), positive.
+    pub duration: Real,
+}
+
+impl Stop {
+    /// r(t), r'(t) and r''(t).
+    pub fn factor(&self, t: Real) -> (Real, Real, Real) {
+        let u = (t - self.start) / self.duration;
+        if u <= 0.0 {
+            return (1.0, 0.0, 0.0);
+        }
+        if u >= 1.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let d = self.duration;
+        let value = 1.0 - u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+        let slope = -30.0 * u * u * (1.0 - u) * (1.0 - u) / d;
+        let curvature = -60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (d * d);
+        (value, slope, curvature)
+    }
+}
+
 /// The prescribed motion: a static heel θ0 plus harmonic components (roll, sway, heave, each
-/// with its amplitude, frequency and phase) ramped in by s(t) = ½(1 − cos(π t / T_ramp)), plus an
-/// optional table, plus an optional roll segment. The tank is still at its heel for t ≤ 0.
+/// with its amplitude, frequency and phase) ramped in by s(t) = ½(1 − cos(π t / T_ramp)) and
+/// optionally ramped out (`Stop`), plus an optional table, plus an optional roll segment. The
+/// tank is still at its heel for t ≤ 0.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TankMotion {
     /// Static heel θ0 (rad).
@@ -306,6 +340,9 @@ pub struct TankMotion {
     pub table: Option<MotionTable>,
     /// A roll step computed as the run goes (`RollSegment`), added to the rest (not ramped).
     pub segment: Option<RollSegment>,
+    /// The smooth end of the harmonic components (a free decay after a forced roll); none
+    /// keeps them going.
+    pub stop: Option<Stop>,
     /// Horizontal distance e (m) from the roll axis to the tank's centreline, in the tank's
     /// axes (`tank.lateral_offset`). Tank coordinates stay centred on the tank: their origin is
     /// the point at the axis' height below the centreline, which the roll carries round the
@@ -327,6 +364,7 @@ impl TankMotion {
             ramp_duration,
             table: None,
             segment: None,
+            stop: None,
             lateral_offset: 0.0,
         }
     }
@@ -395,6 +433,24 @@ impl TankMotion {
         }
     }
 
+    /// The harmonic components' envelope and its first two derivatives at t > 0: the ramp s(t)
+    /// times the stop's r(t) when there is one (the product rule).
+    fn envelope(&self, t: Real) -> (Real, Real, Real) {
+        let (s, ds, dds) = if self.ramp_duration > 0.0 {
+            let (s, ds) = self.ramp(t);
+            (s, ds, self.ramp_curvature(t))
+        } else {
+            (1.0, 0.0, 0.0)
+        };
+        match &self.stop {
+            None => (s, ds, dds),
+            Some(stop) => {
+                let (r, dr, ddr) = stop.factor(t);
+                (s * r, ds * r + s * dr, dds * r + 2.0 * ds * dr + s * ddr)
+            }
+        }
+    }
+
     /// The rigid motion's accelerations at time `t` (s): the roll axis' (ẍ, ÿ) (m/s²) and the
     /// angular acceleration θ̈ (rad/s²). Analytic for the ramped harmonic components
     /// (d²/dt² of a·s(t)·sin(ωt + φ) = a(s'' sin + 2 s' ω cos − s ω² sin)); for a table, the
@@ -405,12 +461,7 @@ impl TankMotion {
         if t <= 0.0 {
             return (axis, angular);
         }
-        let (s, ds, dds) = if self.ramp_duration > 0.0 {
-            let (s, ds) = self.ramp(t);
-            (s, ds, self.ramp_curvature(t))
-        } else {
-            (1.0, 0.0, 0.0)
-        };
+        let (s, ds, dds) = self.envelope(t);
         for c in &self.components {
             if c.omega == 0.0 || c.amplitude == 0.0 {
                 continue;
@@ -460,11 +511,7 @@ impl TankMotion {
 
     fn pose_after_start(&self, t: Real) -> Pose {
         let mut pose = Pose::tilted(self.heel);
-        let (s, ds) = if self.ramp_duration > 0.0 {
-            self.ramp(t)
-        } else {
-            (1.0, 0.0)
-        };
+        let (s, ds, _) = self.envelope(t);
         for c in &self.components {
             if c.omega == 0.0 || c.amplitude == 0.0 {
                 continue;
@@ -545,6 +592,61 @@ mod tests {
         let t = segment.start + 1e-3;
         assert_eq!(motion.pose(t).angle, segment.at(t).0);
         assert_eq!(motion.acceleration(t).1, segment.at(t).2);
+    }
+
+    #[test]
+    fn a_stopped_roll_keeps_angle_rate_and_acceleration_continuous_and_then_rests() {
+        let omega = 2.65;
+        let period = 2.0 * PI / omega;
+        // The stop starts off a zero of sin ωt on purpose: continuity must not rest on the phase.
+        let stop = Stop {
+            start: 3.3 * period,
+            duration: 0.5 * period,
+        };
+        let motion = TankMotion {
+            stop: Some(stop),
+            ..TankMotion::roll(0.0, 0.1, omega, period)
+        };
+        let free = TankMotion::roll(0.0, 0.1, omega, period);
+        // Before the stop the motion is the unstopped one, bit for bit.
+        let before = stop.start - 1e-3;
+        assert_eq!(motion.pose(before), free.pose(before));
+        assert_eq!(motion.acceleration(before), free.acceleration(before));
+        let step = 1e-6;
+        for k in 0..=40 {
+            let t = stop.start + (k as Real / 40.0 - 0.05) * stop.duration * 1.1;
+            let (b, a) = (motion.pose(t + step), motion.pose(t - step));
+            let (_, angular) = motion.acceleration(t);
+            let rate = motion.pose(t).angular_velocity;
+            // Central differences: error step² θ‴/6 ~ 1e-12 × 1e3 plus rounding 1e-17/1e-6;
+            // 1e-6 rad/s and 1e-4 rad/s² hold with margin and catch a missing product-rule
+            // term (each ~0.1 ω / T_stop ~ 0.2).
+            assert!(
+                ((b.angle - a.angle) / (2.0 * step) - rate).abs() < 1e-6,
+                "t = {t}"
+            );
+            let difference = (b.angular_velocity - a.angular_velocity) / (2.0 * step);
+            assert!((difference - angular).abs() < 1e-4, "t = {t}");
+        }
+        // Across both ends of the step-down the angle, rate and acceleration do not jump.
+        for edge in [stop.start, stop.start + stop.duration] {
+            let (b, a) = (motion.pose(edge + 1e-9), motion.pose(edge - 1e-9));
+            let (ab, aa) = (
+                motion.acceleration(edge + 1e-9).1,
+                motion.acceleration(edge - 1e-9).1,
+            );
+            // Over 2e-9 s the changes are θ̇, θ̈ and θ‴ times 2e-9: all below 1e-6.
+            assert!((b.angle - a.angle).abs() < 1e-7, "{edge}");
+            assert!(
+                (b.angular_velocity - a.angular_velocity).abs() < 1e-7,
+                "{edge}"
+            );
+            assert!((ab - aa).abs() < 1e-6, "{edge}");
+        }
+        let after = stop.start + stop.duration + 0.1;
+        assert_eq!(motion.pose(after).angle, 0.0);
+        assert_eq!(motion.pose(after).angular_velocity, 0.0);
+        assert_eq!(motion.acceleration(after).1, 0.0);
     }
 
     fn mixed() -> TankMotion {
@@ -695,6 +797,7 @@ mod tests {
             ramp_duration: 0.0,
             table: Some(table),
             segment: None,
+            stop: None,
             lateral_offset: 0.0,
         };
         for k in 1..590 {
