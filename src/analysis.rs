@@ -40,6 +40,16 @@ pub enum AnalysisError {
         /// Period 2π/ω (s).
         period: Real,
     },
+    /// A free decay has too few extrema to fit.
+    #[error(
+        "the free decay has {found} extrema, {skip} of them left out: at least two are needed to fit its frequency and decrement (a longer free part, or fewer left out)"
+    )]
+    TooFewPeaks {
+        /// Extrema found.
+        found: usize,
+        /// Extrema left out at the start.
+        skip: usize,
+    },
     /// The phase reference has no first harmonic at ω: a lag behind it means nothing.
     #[error(
         "the reference has no first harmonic at ω = {omega} rad/s (amplitude {amplitude:.3e}, largest value {largest:.3e}): there is no motion at ω to measure a phase lag against"
@@ -300,6 +310,243 @@ pub fn response(
     })
 }
 
+/// Which extrema of a free decay are fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Extrema {
+    /// The positive maxima only: one per cycle.
+    Maxima,
+    /// The maxima and the minima: one per half cycle, alternating in sign.
+    Both,
+}
+
+impl Extrema {
+    /// Cycles between successive extrema of this kind.
+    fn cycles_per_extremum(self) -> Real {
+        match self {
+            Extrema::Maxima => 1.0,
+            Extrema::Both => 0.5,
+        }
+    }
+}
+
+/// A free decay's extrema and the damping they give: the signal taken as
+/// A e^{−ζω_n t} cos(ω_d t + φ) about zero.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeDecay {
+    /// Times of the extrema (s), each the vertex of the parabola through the three samples
+    /// around the largest |value| of its half cycle.
+    pub peak_times: Vec<Real>,
+    /// Their values (signed).
+    pub peak_values: Vec<Real>,
+    /// Leading extrema left out of the fits (higher modes and the start still in them).
+    pub skipped: usize,
+    /// Damped frequency ω_d = 2π/T_d (rad/s), T_d from the least-squares line of the fitted
+    /// extrema's times against their index.
+    pub damped_frequency: Real,
+    /// Logarithmic decrement δ per cycle: minus the least-squares slope of ln|extremum|
+    /// against the index, per cycle.
+    pub log_decrement: Real,
+    /// ζ = δ/√(4π² + δ²), from δ = 2πζ/√(1 − ζ²) of a linear oscillator.
+    pub damping_ratio: Real,
+    /// Decay rate of the envelope ζω_n = δ/T_d (1/s).
+    pub decay_rate: Real,
+    /// The fitted envelope's value at t = 0: |signal| ≈ `envelope_at_zero`·e^{−ζω_n t}.
+    pub envelope_at_zero: Real,
+}
+
+impl FreeDecay {
+    /// The fitted envelope A0 e^{−ζω_n t} at time t.
+    pub fn envelope(&self, t: Real) -> Real {
+        self.envelope_at_zero * (-self.decay_rate * t).exp()
+    }
+}
+
+/// The extrema of a free decay, one per half cycle: the signal is cut at its sign changes and
+/// each half cycle bounded by two of them gives its largest |value|, refined by the vertex of
+/// the parabola through it and its two neighbours. A sign change counts only once the signal
+/// has gone past ±`hysteresis` (0 for a smooth signal; above the noise for a noisy one), so
+/// noise near a zero crossing does not split a half cycle. The half cycles before the first
+/// and after the last sign change are incomplete and left out.
+pub fn decay_extrema(
+    times: &[Real],
+    values: &[Real],
+    which: Extrema,
+    hysteresis: Real,
+) -> (Vec<Real>, Vec<Real>) {
+    let (mut peak_times, mut peaks) = (Vec::new(), Vec::new());
+    let n = values.len().min(times.len());
+    let side = |y: Real| {
+        if y > hysteresis {
+            1
+        } else if y < -hysteresis {
+            -1
+        } else {
+            0
+        }
+    };
+    // The current half cycle's sign, whether it began at a sign change, and its largest |y|.
+    let mut sign = 0;
+    let mut complete = false;
+    let mut largest: Option<usize> = None;
+    for k in 0..n {
+        let s = side(values[k]);
+        if s != 0 && s != sign {
+            if let (true, Some(at)) = (complete, largest) {
+                if sign > 0 || which == Extrema::Both {
+                    let (t, y) = extremum(times, values, at, sign as Real);
+                    peak_times.push(t);
+                    peaks.push(y);
+                }
+            }
+            complete = sign != 0;
+            sign = s;
+            largest = None;
+        }
+        if sign != 0 && values[k] * sign as Real > 0.0 {
+            match largest {
+                Some(at) if values[at].abs() >= values[k].abs() => {}
+                _ => largest = Some(k),
+            }
+        }
+    }
+    (peak_times, peaks)
+}
+
+/// The vertex of the parabola through the samples around `at` (of `sign`·values a maximum),
+/// or the sample itself at the series' ends or where the three do not curve that way.
+fn extremum(times: &[Real], values: &[Real], at: usize, sign: Real) -> (Real, Real) {
+    if at == 0 || at + 1 >= values.len() {
+        return (times[at], values[at]);
+    }
+    let t = [times[at - 1], times[at], times[at + 1]];
+    let y = [values[at - 1], values[at], values[at + 1]].map(|v| sign * v);
+    let (tv, yv) = parabola_vertex(t, y);
+    (tv, sign * yv)
+}
+
+/// The vertex (t, value) of the parabola through three samples (uneven times allowed); the
+/// middle sample where they do not curve down.
+pub fn parabola_vertex(t: [Real; 3], y: [Real; 3]) -> (Real, Real) {
+    let (d1, d2) = (t[1] - t[0], t[2] - t[1]);
+    if d1 <= 0.0 || d2 <= 0.0 {
+        return (t[1], y[1]);
+    }
+    let (s1, s2) = ((y[1] - y[0]) / d1, (y[2] - y[1]) / d2);
+    let curvature = (s2 - s1) / (t[2] - t[0]); // the parabola's a in y = a (t − t_v)² + y_v
+    if curvature >= 0.0 {
+        return (t[1], y[1]);
+    }
+    // Slope at the middle of each interval: s1 at (t0+t1)/2, s2 at (t1+t2)/2; zero between.
+    let mid1 = 0.5 * (t[0] + t[1]);
+    let vertex = mid1 - s1 / (2.0 * curvature);
+    let value = y[1] + s1 * (vertex - t[1]) + curvature * (vertex - t[1]) * (vertex - t[0]);
+    (vertex, value)
+}
+
+/// Slope and intercept of the least-squares line through (x, y).
+fn least_squares_line(x: &[Real], y: &[Real]) -> (Real, Real) {
+    let n = x.len() as Real;
+    let (mx, my) = (x.iter().sum::<Real>() / n, y.iter().sum::<Real>() / n);
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx) * (a - mx);
+    }
+    let slope = sxy / sxx;
+    (slope, my - slope * mx)
+}
+
+/// Fits a free decay: its extrema (`decay_extrema`), the first `skip` left out, then the
+/// least-squares lines of their times and of ln|value| against their index, which give the
+/// damped period and the logarithmic decrement, and ζ = δ/√(4π² + δ²) (a linear oscillator's
+/// δ = 2πζ/√(1 − ζ²); e.g. Thomson & Dahleh, *Theory of Vibration with Applications*, §2.6).
+/// Fewer than two extrema left to fit is an error.
+pub fn fit_free_decay(
+    times: &[Real],
+    values: &[Real],
+    which: Extrema,
+    hysteresis: Real,
+    skip: usize,
+) -> Result<FreeDecay, AnalysisError> {
+    check_signal(times, values)?;
+    let (peak_times, peak_values) = decay_extrema(times, values, which, hysteresis);
+    let fitted = peak_times.len().saturating_sub(skip);
+    if fitted < 2 {
+        return Err(AnalysisError::TooFewPeaks {
+            found: peak_times.len(),
+            skip,
+        });
+    }
+    let index: Vec<Real> = (0..fitted).map(|k| k as Real).collect();
+    let logs: Vec<Real> = peak_values[skip..].iter().map(|y| y.abs().ln()).collect();
+    let (spacing, first_time) = least_squares_line(&index, &peak_times[skip..]);
+    let (log_slope, first_log) = least_squares_line(&index, &logs);
+    let per_cycle = 1.0 / which.cycles_per_extremum();
+    let period = spacing * per_cycle;
+    let log_decrement = -log_slope * per_cycle;
+    let decay_rate = log_decrement / period;
+    Ok(FreeDecay {
+        damped_frequency: 2.0 * PI / period,
+        log_decrement,
+        damping_ratio: log_decrement / (4.0 * PI * PI + log_decrement * log_decrement).sqrt(),
+        decay_rate,
+        // ln|y| = first_log + log_slope·k with t = first_time + spacing·k.
+        envelope_at_zero: (first_log + decay_rate * first_time).exp(),
+        skipped: skip,
+        peak_times,
+        peak_values,
+    })
+}
+
+/// The centred moving average of `values(times)` over a window of `width` seconds, at the
+/// samples whose whole window lies inside the signal: (times, averages). The signal is taken
+/// as linear between samples (uneven times allowed) and integrated exactly. A linear,
+/// time-invariant filter: a damped sinusoid e^{(−σ + iω)t} comes out multiplied by a constant,
+/// so its frequency and decay rate are kept (its amplitude scaled by about
+/// sin(ωw/2)/(ωw/2)), while components near and above 2π/w are cut.
+pub fn moving_average(times: &[Real], values: &[Real], width: Real) -> (Vec<Real>, Vec<Real>) {
+    let n = times.len().min(values.len());
+    if n < 2 || !(width > 0.0) {
+        return (times[..n].to_vec(), values[..n].to_vec());
+    }
+    // Prefix integrals at the samples (trapezoids: exact for the piecewise-linear signal).
+    let mut prefix = Vec::with_capacity(n);
+    prefix.push(0.0);
+    for k in 1..n {
+        let last = prefix[k - 1];
+        prefix.push(last + 0.5 * (times[k] - times[k - 1]) * (values[k] + values[k - 1]));
+    }
+    // The integral from times[0] to t, t inside segment j (times[j] ≤ t ≤ times[j + 1]).
+    let integral = |j: usize, t: Real| {
+        let span = times[j + 1] - times[j];
+        let s = t - times[j];
+        let slope = if span > 0.0 {
+            (values[j + 1] - values[j]) / span
+        } else {
+            0.0
+        };
+        prefix[j] + values[j] * s + 0.5 * slope * s * s
+    };
+    let half = 0.5 * width;
+    let (mut out_times, mut out_values) = (Vec::new(), Vec::new());
+    let (mut low, mut high) = (0, 0);
+    for k in 0..n {
+        let (a, b) = (times[k] - half, times[k] + half);
+        if a < times[0] || b > times[n - 1] {
+            continue;
+        }
+        while low + 2 < n && times[low + 1] <= a {
+            low += 1;
+        }
+        while high + 2 < n && times[high + 1] <= b {
+            high += 1;
+        }
+        out_times.push(times[k]);
+        out_values.push((integral(high, b) - integral(low, a)) / width);
+    }
+    (out_times, out_values)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -382,5 +629,123 @@ mod tests {
         };
         let err = first_harmonic(&[0.0, 0.5, 1.0], &[0.0, Real::NAN, 0.0], 2.0 * PI, window);
         assert!(matches!(err, Err(AnalysisError::InvalidSignal(_))));
+    }
+
+    #[test]
+    fn the_parabola_vertex_of_samples_of_a_parabola_is_exact() {
+        let f = |t: Real| 3.0 - 2.0 * (t - 0.37).powi(2);
+        let t = [0.2, 0.33, 0.5];
+        let (tv, yv) = parabola_vertex(t, t.map(f));
+        // A parabola through three of its points is itself: rounding only.
+        assert!(
+            (tv - 0.37).abs() < 1e-12 && (yv - 3.0).abs() < 1e-12,
+            "{tv} {yv}"
+        );
+    }
+
+    /// A e^{−ζω_n t} cos(ω_d t + φ) on uneven samples, with ω_d = ω_n √(1 − ζ²).
+    fn damped_sinusoid(zeta: Real, omega_n: Real, end: Real, step: Real) -> (Vec<Real>, Vec<Real>) {
+        let times = uneven_times(end, step);
+        let omega_d = omega_n * (1.0 - zeta * zeta).sqrt();
+        let values = times
+            .iter()
+            .map(|t| 2.5 * (-zeta * omega_n * t).exp() * (omega_d * t + 0.4).cos())
+            .collect();
+        (times, values)
+    }
+
+    #[test]
+    fn a_free_decay_fit_recovers_the_damping_ratio_and_frequency_of_a_damped_sinusoid() {
+        let (zeta, omega_n): (Real, Real) = (0.035, 2.65);
+        let omega_d = omega_n * (1.0 - zeta * zeta).sqrt();
+        let (times, values) = damped_sinusoid(zeta, omega_n, 15.0 * 2.0 * PI / omega_n, 2e-4);
+        for which in [Extrema::Both, Extrema::Maxima] {
+            let fit = fit_free_decay(&times, &values, which, 0.0, 2).unwrap();
+            // The extrema of e^{−σt} cos(ω_d t + φ) are at ω_d t + φ = nπ − atan(σ/ω_d): evenly
+            // spaced by T_d/2 and exactly e^{−σ T_d/2} apart, so both fits are exact but for the
+            // parabola's error at samples ~2e-4 s apart, (ω dt)⁴ ~ 1e-10 relative; 1e-6.
+            assert!(
+                (fit.damped_frequency / omega_d - 1.0).abs() < 1e-6,
+                "{which:?} {fit:?}"
+            );
+            assert!(
+                (fit.damping_ratio / zeta - 1.0).abs() < 1e-6,
+                "{which:?} {fit:?}"
+            );
+            assert!((fit.decay_rate / (zeta * omega_n) - 1.0).abs() < 1e-6);
+            let expected = match which {
+                Extrema::Both => 28,
+                Extrema::Maxima => 14,
+            };
+            // 15 periods from a phase of 0.4 rad: 30 sign changes, 29 whole half cycles less the
+            // last's, or 14 whole positive ones.
+            assert!(
+                (fit.peak_times.len() as i64 - expected).abs() <= 1,
+                "{which:?}: {} extrema",
+                fit.peak_times.len()
+            );
+            // The envelope through the extrema, whose |value| is A e^{−σt}·|cos(atan(σ/ω_d))|.
+            let tilt = (zeta * omega_n / omega_d).atan().cos();
+            let t = fit.peak_times[5];
+            let exact = 2.5 * tilt * (-zeta * omega_n * t).exp();
+            assert!((fit.envelope(t) / exact - 1.0).abs() < 1e-6, "{fit:?}");
+        }
+    }
+
+    #[test]
+    fn noise_near_the_zero_crossings_does_not_split_half_cycles_past_the_hysteresis() {
+        let (zeta, omega_n) = (0.02, 2.65);
+        let (times, mut values) = damped_sinusoid(zeta, omega_n, 10.0 * 2.0 * PI / omega_n, 2e-3);
+        // Alternating ±0.01: sign changes on every sample near each zero without hysteresis.
+        for (k, v) in values.iter_mut().enumerate() {
+            *v += if k % 2 == 0 { 0.01 } else { -0.01 };
+        }
+        let (noisy, _) = decay_extrema(&times, &values, Extrema::Both, 0.0);
+        let (clean, _) = decay_extrema(&times, &values, Extrema::Both, 0.05);
+        assert!(noisy.len() > 40, "{} extrema", noisy.len());
+        // 10 periods: 19 whole half cycles (±1 for the phase).
+        assert!(
+            (clean.len() as i64 - 19).abs() <= 1,
+            "{} extrema",
+            clean.len()
+        );
+    }
+
+    #[test]
+    fn a_decay_with_too_few_extrema_is_an_error() {
+        let (times, values) = damped_sinusoid(0.05, 2.0, 2.0, 1e-3);
+        assert!(matches!(
+            fit_free_decay(&times, &values, Extrema::Both, 0.0, 2),
+            Err(AnalysisError::TooFewPeaks { .. })
+        ));
+    }
+
+    #[test]
+    fn a_moving_average_scales_a_damped_sinusoid_by_a_constant() {
+        let (zeta, omega_n): (Real, Real) = (0.05, 2.65);
+        let omega_d = omega_n * (1.0 - zeta * zeta).sqrt();
+        let (times, values) = damped_sinusoid(zeta, omega_n, 12.0, 1e-3);
+        let width = 0.25 * 2.0 * PI / omega_n;
+        let (t, y) = moving_average(&times, &values, width);
+        assert!(t[0] >= 0.5 * width && *t.last().unwrap() <= 12.0 - 0.5 * width);
+        // The filter's gain on e^{(−σ + iω)t}: (e^{s w/2} − e^{−s w/2})/(s w), s = −σ + iω_d; the
+        // output is the input's analytic form times it. Check the real part at the samples.
+        let sigma = zeta * omega_n;
+        let (sr, si) = (-sigma * width / 2.0, omega_d * width / 2.0);
+        // sinh(s w/2)/(s w/2) in complex arithmetic.
+        let (sh_r, sh_i) = (sr.sinh() * si.cos(), sr.cosh() * si.sin());
+        let den = sr * sr + si * si;
+        let (g_r, g_i) = ((sh_r * sr + sh_i * si) / den, (sh_i * sr - sh_r * si) / den);
+        for (tk, yk) in t.iter().zip(&y).step_by(97) {
+            // 2.5 e^{−σt} e^{i(ω_d t + 0.4)} times the gain, real part.
+            let (c, s) = ((omega_d * tk + 0.4).cos(), (omega_d * tk + 0.4).sin());
+            let expected = 2.5 * (-sigma * tk).exp() * (g_r * c - g_i * s);
+            // Exact integration of the linear interpolant: its error against the true signal
+            // is (ω dt)²/12 ~ 6e-7 relative; 1e-5 of the amplitude.
+            assert!(
+                (yk - expected).abs() < 1e-5 * 2.5,
+                "t = {tk}: {yk} vs {expected}"
+            );
+        }
     }
 }

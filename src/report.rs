@@ -752,6 +752,21 @@ impl Figure for Curves<'_> {
     }
 }
 
+/// Most samples per curve of a time series' figure (its CSV keeps more).
+pub const FIGURE_SAMPLES: usize = 4000;
+
+/// Thins a time series to at most `FIGURE_SAMPLES` points (every n-th) for a figure, each value
+/// times `scale`.
+pub fn thinned(times: &[Real], values: &[Real], scale: Real) -> Vec<(Real, Real)> {
+    let stride = times.len().div_ceil(FIGURE_SAMPLES).max(1);
+    times
+        .iter()
+        .zip(values)
+        .step_by(stride)
+        .map(|(t, v)| (*t, v * scale))
+        .collect()
+}
+
 /// Draws named curves (lines) of y against x with vertical marks at `marks` (label, x), as
 /// `stem`.png and .svg; `labels` are the x and y axis titles.
 pub fn draw_curves(

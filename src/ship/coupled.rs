@@ -44,9 +44,6 @@ pub const ADDED_INERTIA_LIMIT: Real = 1.0;
 /// this fraction of the shortest period involved (the ship's natural one, the forcing's).
 const SUBSTEP_FRACTION_OF_PERIOD: Real = 1.0 / 200.0;
 
-/// Most samples per curve in the figures (the CSV keeps more, see `CSV_SAMPLES_PER_PERIOD`).
-const FIGURE_SAMPLES: usize = 4000;
-
 /// The CSV time series keeps at least this many samples per period of the forcing (or of the
 /// free roll), every SPH step when fewer.
 const CSV_SAMPLES_PER_PERIOD: Real = 400.0;
@@ -468,51 +465,24 @@ pub struct Decay {
     pub peak_times_s: Vec<Real>,
     /// Their roll (degrees).
     pub peak_rolls_deg: Vec<Real>,
-    /// Damped frequency 2π/T_d (rad/s), T_d the mean time between successive maxima.
+    /// Damped frequency 2π/T_d (rad/s), T_d the least-squares spacing of successive maxima.
     pub damped_frequency_rad_per_s: Real,
-    /// Mean logarithmic decrement ln(φ_k/φ_{k+1}) over successive maxima.
+    /// Logarithmic decrement ln(φ_k/φ_{k+1}): minus the least-squares slope of ln φ_k.
     pub log_decrement: Real,
 }
 
-/// The vertex (t, value) of the parabola through three samples (uneven times allowed).
-fn parabola_vertex(t: [Real; 3], y: [Real; 3]) -> (Real, Real) {
-    let (d1, d2) = (t[1] - t[0], t[2] - t[1]);
-    let (s1, s2) = ((y[1] - y[0]) / d1, (y[2] - y[1]) / d2);
-    let curvature = (s2 - s1) / (t[2] - t[0]); // the parabola's a in y = a (t − t_v)² + y_v
-    if curvature >= 0.0 {
-        return (t[1], y[1]);
-    }
-    // Slope at the middle of each interval: s1 at (t0+t1)/2, s2 at (t1+t2)/2; zero between.
-    let mid1 = 0.5 * (t[0] + t[1]);
-    let vertex = mid1 - s1 / (2.0 * curvature);
-    let value = y[1] + s1 * (vertex - t[1]) + curvature * (vertex - t[1]) * (vertex - t[0]);
-    (vertex, value)
-}
-
-/// The decay's positive maxima (a sample above both neighbours and above zero) and their mean
-/// period and logarithmic decrement; None with fewer than two maxima.
+/// The decay's positive maxima, one per cycle (`analysis::decay_extrema`), and the damped
+/// frequency and logarithmic decrement of the least-squares fits through all of them
+/// (`analysis::fit_free_decay`); None with fewer than two maxima.
 pub fn decay(series: &CoupledSeries) -> Option<Decay> {
-    let (t, y) = (&series.times, &series.roll);
-    let mut peak_times = Vec::new();
-    let mut peaks = Vec::new();
-    for k in 1..y.len().saturating_sub(1) {
-        if y[k] > 0.0 && y[k] > y[k - 1] && y[k] >= y[k + 1] {
-            let (tv, yv) = parabola_vertex([t[k - 1], t[k], t[k + 1]], [y[k - 1], y[k], y[k + 1]]);
-            peak_times.push(tv);
-            peaks.push(yv);
-        }
-    }
-    if peaks.len() < 2 {
-        return None;
-    }
-    let n = (peaks.len() - 1) as Real;
-    let period = (peak_times[peak_times.len() - 1] - peak_times[0]) / n;
-    let decrement = (peaks[0] / peaks[peaks.len() - 1]).ln() / n;
+    use crate::analysis::{fit_free_decay, Extrema};
+    // The roll is smooth (an ODE's solution): no hysteresis, and every maximum fitted.
+    let fit = fit_free_decay(&series.times, &series.roll, Extrema::Maxima, 0.0, 0).ok()?;
     Some(Decay {
-        damped_frequency_rad_per_s: 2.0 * PI / period,
-        log_decrement: decrement,
-        peak_times_s: peak_times,
-        peak_rolls_deg: peaks.iter().map(|p| p.to_degrees()).collect(),
+        damped_frequency_rad_per_s: fit.damped_frequency,
+        log_decrement: fit.log_decrement,
+        peak_rolls_deg: fit.peak_values.iter().map(|p| p.to_degrees()).collect(),
+        peak_times_s: fit.peak_times,
     })
 }
 
@@ -602,17 +572,6 @@ pub struct CoupledOutputs {
     pub figures: Vec<PathBuf>,
 }
 
-/// Thins a series to at most `FIGURE_SAMPLES` points for a figure.
-fn thinned(times: &[Real], values: &[Real], scale: Real) -> Vec<(Real, Real)> {
-    let stride = times.len().div_ceil(FIGURE_SAMPLES).max(1);
-    times
-        .iter()
-        .zip(values)
-        .step_by(stride)
-        .map(|(t, v)| (*t, v * scale))
-        .collect()
-}
-
 /// Writes `coupled.csv` (thinned to about `CSV_SAMPLES_PER_PERIOD` per `period`),
 /// `coupled.toml` and the figures `figures/roll` (roll against time) and `figures/moments` (the
 /// liquid's and the external moment against time) into `out`, locked while written, each file
@@ -652,7 +611,7 @@ pub fn write_coupled(
         ("t, ship time (s)", "roll (degrees)"),
         &[(
             "roll".to_string(),
-            thinned(&series.times, &series.roll, 180.0 / PI),
+            crate::report::thinned(&series.times, &series.roll, 180.0 / PI),
         )],
         &[],
     )?;
@@ -663,11 +622,11 @@ pub fn write_coupled(
         &[
             (
                 "liquid".to_string(),
-                thinned(&series.times, &series.liquid, 1.0),
+                crate::report::thinned(&series.times, &series.liquid, 1.0),
             ),
             (
                 "external".to_string(),
-                thinned(&series.times, &series.external, 1.0),
+                crate::report::thinned(&series.times, &series.external, 1.0),
             ),
         ],
         &[],
@@ -904,18 +863,6 @@ pub fn run_case_coupled(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_parabola_vertex_of_samples_of_a_parabola_is_exact() {
-        let f = |t: Real| 3.0 - 2.0 * (t - 0.37).powi(2);
-        let t = [0.2, 0.33, 0.5];
-        let (tv, yv) = parabola_vertex(t, t.map(f));
-        // A parabola through three of its points is itself: rounding only.
-        assert!(
-            (tv - 0.37).abs() < 1e-12 && (yv - 3.0).abs() < 1e-12,
-            "{tv} {yv}"
-        );
-    }
 
     #[test]
     fn the_frozen_liquid_inertia_is_the_integral_of_r_squared() {
