@@ -141,6 +141,80 @@ pub fn first_harmonic(tank: &RectangularTank, omega: Real, roll_amplitude: Real)
     (k.abs() * roll_amplitude, lag)
 }
 
+/// The first antisymmetric mode's damping ratio from laminar Stokes layers, by wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaminarDamping {
+    /// ζ from the bottom's layer.
+    pub bottom: Real,
+    /// ζ from the two side walls' layers.
+    pub side_walls: Real,
+}
+
+impl LaminarDamping {
+    /// The total ζ.
+    pub fn total(&self) -> Real {
+        self.bottom + self.side_walls
+    }
+}
+
+/// The damping ratio of the first antisymmetric sloshing mode of a 2D rectangular tank
+/// (breadth B, depth h, kinematic viscosity ν) from the laminar Stokes layers on its bottom and
+/// side walls, the energy method of Keulegan (1959, "Energy dissipation in standing waves in
+/// rectangular basins", J. Fluid Mech. 6, 33-50).
+///
+/// The mode is φ = A cos(k(x + B/2)) cosh(k(y + h))/cosh(kh), k = π/B, ω² = g k tanh(kh) (y up
+/// from the still surface). Outside the layers the flow is this potential flow; in a layer of
+/// thickness δ_s = √(2ν/ω) a tangential velocity of amplitude U_t dissipates, time-averaged,
+/// (ρ/2)√(νω/2) U_t² per unit wall area (Landau & Lifshitz, *Fluid Mechanics*, §24, problem 1;
+/// §25 for the damping of waves by it).
+/// - Bottom, y = −h: U_t = u = −A k sin(k(x + B/2))/cosh(kh), ∫ u² dx = A²k² (B/2)/cosh²(kh).
+/// - Side walls, x = ±B/2: U_t = v = ±A k sinh(k(y + h))/cosh(kh), and per wall
+///   ∫ v² dy = A²k² [sinh(2kh)/(4k) − h/2]/cosh²(kh).
+///
+/// The mode's mean energy is twice its mean kinetic energy, (ρ/4)∫|∇φ|² dA =
+/// (ρ/4) ∫ φ φ_y dx at y = 0 = ρ A² k tanh(kh) B/8 per unit width, so E = ρ A² k tanh(kh) B/4.
+/// With E ∝ e^{−2ζωt}, ζ = P/(2ωE), P the mean dissipation; using tanh(kh) cosh²(kh) =
+/// sinh(2kh)/2:
+/// - ζ_bottom = δ_s k / (2 sinh 2kh);
+/// - ζ_walls = (δ_s / 2B) (1 − 2kh / sinh 2kh).
+///
+/// In deep water (kh → ∞) the bottom's share vanishes and the walls' tends to δ_s/(2B); in
+/// shallow water the bottom's dominates. The free surface (a contact line, surface films) and
+/// the corners are left out, as in Keulegan's laminar estimate.
+pub fn laminar_damping(breadth: Real, depth: Real, kinematic_viscosity: Real) -> LaminarDamping {
+    let k = PI / breadth;
+    let omega = crate::geometry::sloshing_frequency(1, breadth, depth);
+    let stokes = (2.0 * kinematic_viscosity / omega).sqrt();
+    let two_kh = 2.0 * k * depth;
+    // sinh overflows past 2kh ≈ 710: there the bottom's share is zero and the ratio 2kh/sinh too.
+    let (bottom, flat) = if two_kh > 700.0 {
+        (0.0, 0.0)
+    } else {
+        let s = two_kh.sinh();
+        (stokes * k / (2.0 * s), two_kh / s)
+    };
+    LaminarDamping {
+        bottom,
+        side_walls: stokes / (2.0 * breadth) * (1.0 - flat),
+    }
+}
+
+/// The damping ratio of the first antisymmetric mode from a Newtonian viscosity ν acting on
+/// its irrotational flow in the bulk (no wall layers: the walls free-slip), ζ = 2νk²/ω, k = π/B.
+///
+/// The dissipation of an irrotational flow is 2μ ∫ e_ij e_ij dA (Lamb, *Hydrodynamics*, §329,
+/// §348). For the mode φ of `laminar_damping`, e_ij = ∂²φ/∂x_i∂x_j and
+/// e_ij e_ij = 2A²k⁴[cos²(kX) cosh²(kY) + sin²(kX) sinh²(kY)]/cosh²(kh) (X = x + B/2,
+/// Y = y + h), whose integral over the liquid is A²k³ B sinh(2kh)/(2 cosh²(kh)) =
+/// A²k³ B tanh(kh). Time-averaged (a factor ½) P = μ A² k³ B tanh(kh); with the mode's energy
+/// E = ρ A² k tanh(kh) B/4, ζ = P/(2ωE) = 2νk²/ω at every depth: the amplitude decays at 2νk²,
+/// Lamb's deep-water rate (§348), because this mode's flow is exact with free-slip walls.
+pub fn bulk_damping_ratio(breadth: Real, depth: Real, kinematic_viscosity: Real) -> Real {
+    let k = PI / breadth;
+    let omega = crate::geometry::sloshing_frequency(1, breadth, depth);
+    2.0 * kinematic_viscosity * k * k / omega
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -305,5 +379,100 @@ mod tests {
                     / 1e-6;
             assert!(laplacian.abs() < 1e-4, "∇²Ψ = {laplacian} at z = {z}");
         }
+    }
+
+    /// Midpoint rule of f over [a, b] with n cells.
+    fn midpoint(f: impl Fn(Real) -> Real, a: Real, b: Real, n: usize) -> Real {
+        let dx = (b - a) / n as Real;
+        (0..n).map(|i| f(a + (i as Real + 0.5) * dx)).sum::<Real>() * dx
+    }
+
+    /// The dissipation integrals and the mode's energy by quadrature of the potential flow's
+    /// velocities (A = 1, ρ = 1), for `laminar_damping` and `bulk_damping_ratio` to match.
+    fn quadrature_damping(b: Real, h: Real, nu: Real) -> (Real, Real, Real) {
+        let k = PI / b;
+        let omega = (GRAVITY * k * (k * h).tanh()).sqrt();
+        let c = (k * h).cosh();
+        let u = |x: Real, y: Real| -k * (k * (x + b / 2.0)).sin() * (k * (y + h)).cosh() / c;
+        let v = |x: Real, y: Real| k * (k * (x + b / 2.0)).cos() * (k * (y + h)).sinh() / c;
+        let n = 2000;
+        // Mean kinetic energy (ρ/4)∫∫(u² + v²) by a 2D midpoint rule; the energy twice that.
+        let kinetic = 0.25
+            * midpoint(
+                |x| midpoint(|y| u(x, y).powi(2) + v(x, y).powi(2), -h, 0.0, 400),
+                -b / 2.0,
+                b / 2.0,
+                n,
+            );
+        let energy = 2.0 * kinetic;
+        let layer = 0.5 * (nu * omega / 2.0).sqrt();
+        let bottom = layer * midpoint(|x| u(x, -h).powi(2), -b / 2.0, b / 2.0, n);
+        let walls = layer
+            * (midpoint(|y| v(-b / 2.0, y).powi(2), -h, 0.0, n)
+                + midpoint(|y| v(b / 2.0, y).powi(2), -h, 0.0, n));
+        // Bulk: 2μ⟨∫ e_ij e_ij⟩ with e_ij from central differences of u and v.
+        let d = 1e-6;
+        let strain = |x: Real, y: Real| {
+            let ux = (u(x + d, y) - u(x - d, y)) / (2.0 * d);
+            let vy = (v(x, y + d) - v(x, y - d)) / (2.0 * d);
+            let uy = (u(x, y + d) - u(x, y - d)) / (2.0 * d);
+            let vx = (v(x + d, y) - v(x - d, y)) / (2.0 * d);
+            ux * ux + vy * vy + 0.5 * (uy + vx).powi(2)
+        };
+        let bulk = 2.0
+            * nu
+            * 0.5
+            * midpoint(
+                |x| midpoint(|y| strain(x, y), -h, 0.0, 200),
+                -b / 2.0,
+                b / 2.0,
+                400,
+            );
+        let ratio = |p: Real| p / (2.0 * omega * energy);
+        (ratio(bottom), ratio(walls), ratio(bulk))
+    }
+
+    #[test]
+    fn the_laminar_and_bulk_damping_match_quadratures_of_the_modes_flow() {
+        for (b, h) in [(0.64, 0.03), (0.64, 0.3), (1.0, 0.5)] {
+            let nu = 1e-6;
+            let (bottom, walls, bulk) = quadrature_damping(b, h, nu);
+            let laminar = laminar_damping(b, h, nu);
+            // Midpoint rules with 400-2000 cells on smooth integrands: ~1e-6 relative; the
+            // strain's central differences at 1e-6 m add ~1e-8 (rounding ~1e-16/1e-12).
+            assert!(
+                (laminar.bottom / bottom - 1.0).abs() < 1e-5,
+                "{b} {h}: {laminar:?} vs {bottom}"
+            );
+            assert!(
+                (laminar.side_walls / walls - 1.0).abs() < 1e-5,
+                "{b} {h}: {laminar:?} vs {walls}"
+            );
+            let zeta = bulk_damping_ratio(b, h, nu);
+            assert!(
+                (zeta / bulk - 1.0).abs() < 1e-5,
+                "{b} {h}: {zeta} vs {bulk}"
+            );
+        }
+    }
+
+    #[test]
+    fn in_deep_water_the_bottom_layer_vanishes_and_the_walls_give_the_stokes_thickness_over_2b() {
+        let (b, nu) = (0.64, 1e-6);
+        let deep = laminar_damping(b, 10.0, nu);
+        let omega = crate::geometry::sloshing_frequency(1, b, 10.0);
+        let stokes = (2.0 * nu / omega).sqrt();
+        // kh = 49: the bottom's share ~e^{−2kh} ~ 1e-43 of the walls', 2kh/sinh 2kh likewise.
+        assert!(deep.bottom < 1e-30, "{deep:?}");
+        assert!(
+            (deep.side_walls / (stokes / (2.0 * b)) - 1.0).abs() < 1e-12,
+            "{deep:?}"
+        );
+        // And deeper still (sinh overflowing) stays finite.
+        let deeper = laminar_damping(b, 1e4, nu);
+        assert!(deeper.total().is_finite() && deeper.bottom == 0.0);
+        // The paper's shallow tank: the bottom dominates.
+        let shallow = laminar_damping(b, 0.03, nu);
+        assert!(shallow.bottom > 100.0 * shallow.side_walls, "{shallow:?}");
     }
 }
