@@ -10,6 +10,7 @@ pub mod analysis;
 pub mod bench;
 pub mod case;
 pub mod csv;
+pub mod decay;
 #[cfg(feature = "mpi")]
 pub mod distributed;
 pub mod folders;

@@ -80,6 +80,39 @@ enum Command {
         #[arg(long, value_name = "T")]
         vtk_every: Option<Real>,
     },
+    /// The first sloshing mode's free decay: forced roll at ω_1, a smooth stop, the tank held
+    /// still; the damped frequency and damping ratio of the liquid's moment, next to the
+    /// laminar boundary-layer and artificial-viscosity estimates (decay.csv, decay.toml,
+    /// figures/decay).
+    Decay {
+        /// Case file (TOML); the paper's case when omitted.
+        case: Option<PathBuf>,
+        /// Roll frequency of the forced part (rad/s); default the case's linear ω_1.
+        #[arg(long, allow_negative_numbers = true)]
+        omega: Option<Real>,
+        /// Roll amplitude of the forced part (degrees); default the case's.
+        #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+        amplitude: Option<Real>,
+        /// Periods of forced roll (the case's ramp included) before the stop.
+        #[arg(long, default_value_t = 4.0, allow_negative_numbers = true)]
+        forced_periods: Real,
+        /// Periods with the tank held still after the stop (half a period).
+        #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
+        free_periods: Real,
+        /// Leading extrema (maxima and minima) of the free part left out of the fit.
+        #[arg(long, default_value_t = 2)]
+        skip_extrema: usize,
+        /// Kinematic viscosity of the liquid for the laminar estimate (m²/s).
+        #[arg(
+            long,
+            default_value_t = slosh::decay::WATER_KINEMATIC_VISCOSITY,
+            allow_negative_numbers = true
+        )]
+        viscosity: Real,
+        /// Output folder.
+        #[arg(long, default_value = "slosh-decay")]
+        out: PathBuf,
+    },
     /// The frequency sweep: one run per roll frequency (in parallel), results.csv and the paper's
     /// figures; finished frequencies are kept and skipped when run again.
     Sweep {
@@ -349,6 +382,28 @@ fn dispatch(cli: Cli) -> Result<()> {
             vtk_every,
             allow_large,
         ),
+        Command::Decay {
+            case,
+            omega,
+            amplitude,
+            forced_periods,
+            free_periods,
+            skip_extrema,
+            viscosity,
+            out,
+        } => decay(
+            case.as_deref(),
+            &slosh::decay::DecayOptions {
+                omega,
+                amplitude_deg: amplitude,
+                forced_periods,
+                free_periods,
+                skip_extrema,
+                kinematic_viscosity: viscosity,
+            },
+            &out,
+            allow_large,
+        ),
         Command::Sweep {
             case,
             omegas,
@@ -553,6 +608,76 @@ fn run(
         Err(error) => Err(anyhow::Error::from(error).context(
             "the run finished, but its outputs could not all be saved: the summary is printed above",
         )),
+    }
+}
+
+/// `slosh decay`: the run with a progress bar, its outputs, and a one-line summary.
+fn decay(
+    case_path: Option<&Path>,
+    options: &slosh::decay::DecayOptions,
+    out: &Path,
+    allow_large: bool,
+) -> Result<()> {
+    let case = load_case(case_path)?;
+    let plan = slosh::decay::plan(&case, options)?;
+    slosh::resources::check(&plan.case, 1, allow_large, "this decay")?;
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise}, eta {eta}]")
+            .expect("valid template"),
+    );
+    let (stop, free) = (plan.stop.start, plan.free_start);
+    let mut progress = |time: Real, start: Real, end: Real| {
+        bar.set_position(((time - start) / (end - start) * 1000.0) as u64);
+        let phase = match time {
+            t if t < 0.0 => "settling",
+            t if t < stop => "rolling",
+            t if t < free => "stopping",
+            _ => "free",
+        };
+        bar.set_message(format!("{phase} t = {time:.3} s of {end:.2} s"));
+    };
+    let outcome = slosh::decay::run_decay(&case, options, &mut ProgressOnly(&mut progress));
+    bar.finish_and_clear();
+    let run = outcome?;
+    let outputs = slosh::decay::write_decay(out, &run)?;
+    let s = &run.summary;
+    say!(
+        "decay ({} walls, dp = {} m): ω_d = {:.4} rad/s ({:.4} ω_1), δ = {:.4}, ζ = {:.5} over {} extrema; laminar ζ = {:.5}, artificial-viscosity bulk ζ = {:.5} (α h c_s/8) or {:.5} (/16); {:.0} s",
+        s.walls,
+        s.particle_spacing_m,
+        s.damped_frequency_rad_per_s,
+        s.damped_over_linear,
+        s.log_decrement,
+        s.damping_ratio,
+        s.extrema_fitted,
+        s.estimates.laminar,
+        s.estimates.bulk_artificial,
+        s.estimates.bulk_artificial_approaching_only,
+        s.wall_seconds
+    );
+    say!("results: {}", outputs.csv.display());
+    say!("summary: {}", outputs.summary.display());
+    for file in outputs.figures {
+        say!("figure: {}", file.display());
+    }
+    Ok(())
+}
+
+/// An observer that only reports progress.
+struct ProgressOnly<'a>(&'a mut dyn FnMut(Real, Real, Real));
+
+impl slosh::run::Observer for ProgressOnly<'_> {
+    fn step(
+        &mut self,
+        _: &slosh::run::Sample,
+        _: &slosh::solver::Simulation,
+    ) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    fn progress(&mut self, time: Real, start: Real, end: Real) {
+        (self.0)(time, start, end)
     }
 }
 

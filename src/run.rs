@@ -187,16 +187,33 @@ pub struct Motion {
 /// Runs `case.motion.periods` periods of the case's roll from a settled simulation (the
 /// settled state does not depend on the roll frequency, so a sweep settles once).
 pub fn run_motion(
-    mut simulation: Simulation,
+    simulation: Simulation,
     case: &Case,
     observer: &mut dyn Observer,
 ) -> Result<Motion, RunError> {
-    simulation.set_motion(crate::motion::TankMotion::of_case(case));
-    let end = case.motion.periods * case.period();
+    run_prescribed(
+        simulation,
+        crate::motion::TankMotion::of_case(case),
+        case.motion.periods * case.period(),
+        case.phase_reference(),
+        observer,
+    )
+}
+
+/// Runs a settled simulation under `motion` until t = `end` (s), recording every step with
+/// `reference` as the phase reference's coordinate: the time loop of `run_motion`, for a motion
+/// that is not the case's own (a forced roll that stops, `decay`).
+pub fn run_prescribed(
+    mut simulation: Simulation,
+    motion: crate::motion::TankMotion,
+    end: Real,
+    reference: crate::motion::Dof,
+    observer: &mut dyn Observer,
+) -> Result<Motion, RunError> {
+    simulation.set_motion(motion);
     let settling_steps = simulation.steps();
     let (settling_rebuilds, _) = simulation.neighbor_statistics();
     let settling_residual_speed = max_speed(&simulation);
-    let reference = case.phase_reference();
     let (mut times, mut references, mut moments) = (Vec::new(), Vec::new(), Vec::new());
     let start = simulation.settling_start();
     loop {

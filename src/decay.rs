@@ -1,0 +1,574 @@
+//! Free decay of the first sloshing mode (`slosh decay`): the liquid settles, the tank rolls at
+//! ω (the first linear sloshing frequency unless given) for a few periods, the roll stops
+//! smoothly (`motion::Stop`) and the tank is held still while the wave dies out. The liquid's
+//! moment about the roll axis then oscillates about its static value at the first mode's damped
+//! frequency; its extrema give the logarithmic decrement and the damping ratio
+//! (`analysis::fit_free_decay`), set next to the laminar boundary-layer and the bulk
+//! artificial-viscosity estimates (`linear_theory::laminar_damping`,
+//! `linear_theory::bulk_damping_ratio`).
+
+use crate::analysis::{fit_free_decay, moving_average, AnalysisError, Extrema, FreeDecay};
+use crate::case::{Case, CaseError};
+use crate::linear_theory::{bulk_damping_ratio, laminar_damping, LaminarDamping};
+use crate::motion::{Stop, TankMotion};
+use crate::run::{run_prescribed, settle, Observer, RunError};
+use crate::solver::Simulation;
+use crate::Real;
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+/// Kinematic viscosity of water near 20 °C (m²/s), the laminar estimate's default.
+pub const WATER_KINEMATIC_VISCOSITY: Real = 1.0e-6;
+
+/// The CSV keeps about this many samples per period of the forcing (every step when fewer).
+const CSV_SAMPLES_PER_PERIOD: Real = 400.0;
+
+/// Half cycles of the smoothed moment count only once it passes this fraction of its largest
+/// |value| (the hysteresis of `analysis::decay_extrema`): below it the moment's residual noise
+/// and the drift of its level (0.4% of the first extremum in the paper's case at dp = 5 mm)
+/// are no longer small against the mode.
+const FLOOR_FRACTION: Real = 0.02;
+
+/// What `slosh decay` runs; `None` takes the case's value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecayOptions {
+    /// Roll frequency ω of the forced part (rad/s); the case's first linear sloshing frequency
+    /// when `None`.
+    pub omega: Option<Real>,
+    /// Roll amplitude θa (degrees); the case's when `None`.
+    pub amplitude_deg: Option<Real>,
+    /// Periods of forced roll from the start, the case's ramp included.
+    pub forced_periods: Real,
+    /// Periods of 2π/ω with the tank held still after the stop.
+    pub free_periods: Real,
+    /// Leading extrema left out of the fit (higher modes die out in them).
+    pub skip_extrema: usize,
+    /// Kinematic viscosity ν of the liquid for the laminar estimate (m²/s).
+    pub kinematic_viscosity: Real,
+}
+
+impl Default for DecayOptions {
+    fn default() -> Self {
+        Self {
+            omega: None,
+            amplitude_deg: None,
+            forced_periods: 4.0,
+            free_periods: 15.0,
+            skip_extrema: 2,
+            kinematic_viscosity: WATER_KINEMATIC_VISCOSITY,
+        }
+    }
+}
+
+/// Why a decay could not be run.
+#[derive(Debug, thiserror::Error)]
+pub enum DecayError {
+    /// An option is out of range.
+    #[error("{flag} {value}: {allowed}")]
+    Setting {
+        /// The command-line flag.
+        flag: &'static str,
+        /// Its value.
+        value: String,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The case cannot be rolled as asked.
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    /// The case has a motion the stop would not end.
+    #[error("{0}")]
+    Motion(&'static str),
+    /// The simulation failed.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// The free part could not be analysed.
+    #[error("analysing the free decay: {0}")]
+    Analysis(#[from] AnalysisError),
+    /// The output folder cannot be used.
+    #[error(transparent)]
+    Folder(#[from] crate::folders::FolderError),
+    /// A file could not be written.
+    #[error("writing {path}: {error}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The error.
+        error: std::io::Error,
+    },
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Report(#[from] crate::report::ReportError),
+}
+
+/// The timing of a decay run, all times from the start of the motion (s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DecayPlan {
+    /// The case as rolled: ω and θa set.
+    pub case: Case,
+    /// The forcing's ω (rad/s).
+    pub omega: Real,
+    /// The roll's smooth stop: from the end of the forced periods over half a period.
+    pub stop: Stop,
+    /// When the tank is still and the free part starts (s).
+    pub free_start: Real,
+    /// The end of the run (s).
+    pub end: Real,
+}
+
+impl DecayPlan {
+    /// The forced roll of the case, ending in the stop.
+    pub fn motion(&self) -> TankMotion {
+        TankMotion {
+            stop: Some(self.stop),
+            ..TankMotion::of_case(&self.case)
+        }
+    }
+}
+
+fn setting(flag: &'static str, value: Real, allowed: &'static str) -> DecayError {
+    DecayError::Setting {
+        flag,
+        value: value.to_string(),
+        allowed,
+    }
+}
+
+/// Checks the options against the case and times the run: forced roll from t = 0 for
+/// `forced_periods` (a whole number of periods ends at a zero of the angle), the stop over
+/// half a period, then `free_periods` still.
+pub fn plan(case: &Case, options: &DecayOptions) -> Result<DecayPlan, DecayError> {
+    let omega = options
+        .omega
+        .unwrap_or_else(|| case.first_sloshing_frequency());
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(setting(
+            "--omega",
+            omega,
+            "must be a positive number of rad/s",
+        ));
+    }
+    if let Some(a) = options.amplitude_deg {
+        if !(a.is_finite() && a > 0.0 && a < 90.0) {
+            return Err(setting(
+                "--amplitude",
+                a,
+                "must be a roll amplitude in degrees, above 0 and below 90",
+            ));
+        }
+    }
+    if !(options.forced_periods.is_finite() && options.forced_periods >= 1.0) {
+        return Err(setting(
+            "--forced-periods",
+            options.forced_periods,
+            "must be at least 1 period of forced roll",
+        ));
+    }
+    if !(options.free_periods.is_finite() && options.free_periods >= 2.0) {
+        return Err(setting(
+            "--free-periods",
+            options.free_periods,
+            "must be at least 2 periods: the fit needs whole cycles after the left-out extrema",
+        ));
+    }
+    let nu = options.kinematic_viscosity;
+    if !(nu.is_finite() && nu > 0.0) {
+        return Err(setting(
+            "--viscosity",
+            nu,
+            "must be a positive kinematic viscosity in m²/s (water: 1e-6)",
+        ));
+    }
+    if case.motion_table.is_some() {
+        return Err(DecayError::Motion(
+            "the case has a motion table (motion.table), which the stop does not end: a free decay needs a case whose motion is harmonic only",
+        ));
+    }
+    let mut case = case.with_omega(omega);
+    if let Some(a) = options.amplitude_deg {
+        case.motion.roll_amplitude_deg = a;
+    }
+    let period = 2.0 * PI / omega;
+    let forced = options.forced_periods;
+    case.motion.ramp_periods = case.motion.ramp_periods.min(forced);
+    let total = forced + 0.5 + options.free_periods;
+    case.motion.periods = total;
+    case.motion.transient_periods = (total - 1.0).max(0.0);
+    case.validate()?;
+    let stop = Stop {
+        start: forced * period,
+        duration: 0.5 * period,
+    };
+    Ok(DecayPlan {
+        free_start: stop.start + stop.duration,
+        end: total * period,
+        case,
+        omega,
+        stop,
+    })
+}
+
+/// A finished decay run.
+#[derive(Debug, Clone)]
+pub struct DecayRun {
+    /// What ran.
+    pub plan: DecayPlan,
+    /// Times of the free part (s, from the start of the motion).
+    pub times: Vec<Real>,
+    /// The moment per unit width about the roll axis at those times (N·m/m).
+    pub moments: Vec<Real>,
+    /// The fit of the free part (times from the free part's start, the moment less its level).
+    pub fit: FreeFit,
+    /// The summary written to decay.toml.
+    pub summary: DecaySummary,
+}
+
+/// The laminar and artificial-viscosity estimates of the first mode's damping ratio.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DampingEstimates {
+    /// ν of the liquid (m²/s).
+    pub kinematic_viscosity_m2_per_s: Real,
+    /// The laminar Stokes layers' ζ on the bottom.
+    pub laminar_bottom: Real,
+    /// … on the two side walls.
+    pub laminar_side_walls: Real,
+    /// Their sum.
+    pub laminar: Real,
+    /// The artificial viscosity as a kinematic viscosity, α h c_s / 8 (Monaghan 2005, 2D).
+    pub artificial_viscosity_m2_per_s: Real,
+    /// The bulk ζ = 2 ν_art k²/ω of that viscosity.
+    pub bulk_artificial: Real,
+    /// The bulk ζ of half that viscosity, α h c_s / 16: the Π term acts on approaching pairs
+    /// only (tests/wall_slip.rs measures this half).
+    pub bulk_artificial_approaching_only: Real,
+}
+
+impl DampingEstimates {
+    /// The estimates for the case's tank at ω_1 with ν.
+    pub fn of_case(case: &Case, kinematic_viscosity: Real) -> Self {
+        let (b, h) = (case.tank.breadth, case.liquid.depth);
+        let LaminarDamping { bottom, side_walls } = laminar_damping(b, h, kinematic_viscosity);
+        let artificial =
+            case.sph.viscosity_alpha * case.smoothing_length() * case.sph.sound_speed / 8.0;
+        Self {
+            kinematic_viscosity_m2_per_s: kinematic_viscosity,
+            laminar_bottom: bottom,
+            laminar_side_walls: side_walls,
+            laminar: bottom + side_walls,
+            artificial_viscosity_m2_per_s: artificial,
+            bulk_artificial: bulk_damping_ratio(b, h, artificial),
+            bulk_artificial_approaching_only: bulk_damping_ratio(b, h, 0.5 * artificial),
+        }
+    }
+}
+
+/// decay.toml.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DecaySummary {
+    /// The slosh version that ran.
+    pub slosh_version: String,
+    /// The wall model (`sph.walls`).
+    pub walls: String,
+    /// dp (m).
+    pub particle_spacing_m: Real,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// The forcing's ω (rad/s).
+    pub omega_forced_rad_per_s: Real,
+    /// The case's first linear sloshing frequency ω_1 (rad/s).
+    pub omega_1_linear_rad_per_s: Real,
+    /// θa of the forced part (degrees).
+    pub roll_amplitude_deg: Real,
+    /// The stop's start and the free part's start and end (s from the start of the motion).
+    pub stop_start_s: Real,
+    /// When the tank is still.
+    pub free_start_s: Real,
+    /// The run's end.
+    pub end_s: Real,
+    /// The settled liquid's moment before the roll (N·m/m).
+    pub settled_moment_nm_per_m: Real,
+    /// The level the free part oscillates about, its mean over the last period (N·m/m).
+    pub level_nm_per_m: Real,
+    /// The moving average's width (s).
+    pub smoothing_s: Real,
+    /// The hysteresis below which half cycles are not counted (N·m/m).
+    pub floor_nm_per_m: Real,
+    /// Damped frequency ω_d (rad/s).
+    pub damped_frequency_rad_per_s: Real,
+    /// ω_d / ω_1.
+    pub damped_over_linear: Real,
+    /// Logarithmic decrement δ per cycle.
+    pub log_decrement: Real,
+    /// Damping ratio ζ = δ/√(4π² + δ²).
+    pub damping_ratio: Real,
+    /// ζω_n (1/s).
+    pub decay_rate_per_s: Real,
+    /// The fitted envelope at the free part's start, on the raw moment's scale (N·m/m).
+    pub envelope_at_free_start_nm_per_m: Real,
+    /// Extrema found (maxima and minima).
+    pub extrema: usize,
+    /// Extrema fitted (after the left-out ones, before the noise floor).
+    pub extrema_fitted: usize,
+    /// Extrema left out at the start.
+    pub extrema_skipped: usize,
+    /// The extrema's times from the free part's start (s).
+    pub extremum_times_s: Vec<Real>,
+    /// The smoothed moment less the level there (N·m/m; the raw mode's extrema times
+    /// `FreeFit::gain`, about 0.9).
+    pub extremum_moments_nm_per_m: Vec<Real>,
+    /// The estimates next to ζ.
+    pub estimates: DampingEstimates,
+    /// SPH steps of the motion.
+    pub steps: u64,
+    /// Wall time (s).
+    pub wall_seconds: Real,
+}
+
+/// The mean of `values(times)` over the last `span` seconds (trapezoids), or over all of it
+/// when shorter.
+fn trailing_mean(times: &[Real], values: &[Real], span: Real) -> Real {
+    let end = times.last().copied().unwrap_or(0.0);
+    let first = times
+        .partition_point(|t| *t < end - span)
+        .min(times.len().saturating_sub(2));
+    let (mut sum, mut duration) = (0.0, 0.0);
+    for k in first + 1..times.len() {
+        let dt = times[k] - times[k - 1];
+        sum += 0.5 * dt * (values[k] + values[k - 1]);
+        duration += dt;
+    }
+    if duration > 0.0 {
+        sum / duration
+    } else {
+        values.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// How the free part is fitted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeFit {
+    /// The fit (times from the free part's start).
+    pub decay: FreeDecay,
+    /// The level the moment oscillates about (N·m/m): its mean over the last period.
+    pub level: Real,
+    /// The moving average's width (s).
+    pub smoothing: Real,
+    /// The hysteresis of the sign changes (N·m/m), below which half cycles are not counted.
+    pub floor: Real,
+    /// The smoothed oscillation about the level: times from the free part's start, values.
+    pub smoothed: (Vec<Real>, Vec<Real>),
+}
+
+impl FreeFit {
+    /// The moving average's gain on the mode, sin(ω_d w/2)/(ω_d w/2) (its decay over the
+    /// window, ζ-small, left out): the smoothed moment's extrema are the raw mode's times this.
+    pub fn gain(&self) -> Real {
+        let half = 0.5 * self.decay.damped_frequency * self.smoothing;
+        half.sin() / half
+    }
+
+    /// The fitted envelope A0 e^{−ζω_n t} on the raw moment's scale (N·m/m), t from the free
+    /// part's start.
+    pub fn envelope(&self, t: Real) -> Real {
+        self.decay.envelope(t) / self.gain()
+    }
+}
+
+/// Fits the free part of `period` (s): the moment less its level (its mean over the last
+/// period, where the wave has died down or averages out: a decaying sinusoid's mean over a
+/// period is ζ-small), smoothed by a moving average over a quarter period
+/// (`analysis::moving_average`: it keeps the mode's frequency and decay rate and cuts the
+/// moment's noise of impacts and sound waves), against the time since the free part's start.
+/// Half cycles count once past `FLOOR_FRACTION` of the largest |smoothed| (the hysteresis of
+/// `analysis::decay_extrema`), so the fit ends where the mode drowns in the noise; the first
+/// `skip` extrema are left out.
+pub fn analyse_free_part(
+    times: &[Real],
+    moments: &[Real],
+    free_start: Real,
+    period: Real,
+    skip: usize,
+) -> Result<FreeFit, AnalysisError> {
+    let level = trailing_mean(times, moments, period);
+    let relative: Vec<Real> = times.iter().map(|t| t - free_start).collect();
+    let oscillation: Vec<Real> = moments.iter().map(|m| m - level).collect();
+    let smoothing = 0.25 * period;
+    let (t, y) = moving_average(&relative, &oscillation, smoothing);
+    let largest = y.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
+    let floor = FLOOR_FRACTION * largest;
+    let decay = fit_free_decay(&t, &y, Extrema::Both, floor, skip)?;
+    Ok(FreeFit {
+        decay,
+        level,
+        smoothing,
+        floor,
+        smoothed: (t, y),
+    })
+}
+
+/// Runs the decay of `case` (settling, forced roll, stop, free part) and fits it.
+pub fn run_decay(
+    case: &Case,
+    options: &DecayOptions,
+    observer: &mut dyn Observer,
+) -> Result<DecayRun, DecayError> {
+    let clock = std::time::Instant::now();
+    let plan = plan(case, options)?;
+    let mut simulation = Simulation::new(&plan.case);
+    settle(&mut simulation, plan.end, observer).map_err(RunError::from)?;
+    let (_, settled) = simulation.current_loads();
+    let fluid_particles = simulation.fluid.len();
+    let motion = run_prescribed(
+        simulation,
+        plan.motion(),
+        plan.end,
+        plan.case.phase_reference(),
+        observer,
+    )?;
+    let first = motion.times.partition_point(|t| *t < plan.free_start);
+    let times = motion.times[first..].to_vec();
+    let moments = motion.moments[first..].to_vec();
+    let free = analyse_free_part(
+        &times,
+        &moments,
+        plan.free_start,
+        2.0 * PI / plan.omega,
+        options.skip_extrema,
+    )?;
+    let fit = &free.decay;
+    let estimates = DampingEstimates::of_case(&plan.case, options.kinematic_viscosity);
+    let omega_1 = plan.case.first_sloshing_frequency();
+    let summary = DecaySummary {
+        slosh_version: env!("CARGO_PKG_VERSION").to_string(),
+        walls: plan.case.sph.walls.name().to_string(),
+        particle_spacing_m: plan.case.sph.particle_spacing,
+        fluid_particles,
+        omega_forced_rad_per_s: plan.omega,
+        omega_1_linear_rad_per_s: omega_1,
+        roll_amplitude_deg: plan.case.motion.roll_amplitude_deg,
+        stop_start_s: plan.stop.start,
+        free_start_s: plan.free_start,
+        end_s: plan.end,
+        settled_moment_nm_per_m: settled.moment,
+        level_nm_per_m: free.level,
+        smoothing_s: free.smoothing,
+        floor_nm_per_m: free.floor,
+        damped_frequency_rad_per_s: fit.damped_frequency,
+        damped_over_linear: fit.damped_frequency / omega_1,
+        log_decrement: fit.log_decrement,
+        damping_ratio: fit.damping_ratio,
+        decay_rate_per_s: fit.decay_rate,
+        envelope_at_free_start_nm_per_m: free.envelope(0.0),
+        extrema: fit.peak_times.len(),
+        extrema_fitted: fit.peak_times.len() - fit.skipped,
+        extrema_skipped: fit.skipped,
+        extremum_times_s: fit.peak_times.clone(),
+        extremum_moments_nm_per_m: fit.peak_values.clone(),
+        estimates,
+        steps: motion.steps,
+        wall_seconds: clock.elapsed().as_secs_f64(),
+    };
+    Ok(DecayRun {
+        plan,
+        times,
+        moments,
+        fit: free,
+        summary,
+    })
+}
+
+/// Header of decay.csv; units in the names.
+pub const DECAY_HEADER: &str = "t_s,t_free_s,moment_Nm_per_m";
+
+/// What `write_decay` wrote.
+#[derive(Debug, Clone)]
+pub struct DecayOutputs {
+    /// decay.csv.
+    pub csv: PathBuf,
+    /// decay.toml.
+    pub summary: PathBuf,
+    /// The figure (PNG and SVG).
+    pub figures: Vec<PathBuf>,
+}
+
+/// Writes decay.csv (the free part, about `CSV_SAMPLES_PER_PERIOD` samples per period),
+/// decay.toml, the case (case.toml) and figures/decay (the moment less its static value against
+/// the time since the stop, with the fitted envelope ±A0 e^{−ζω_n t}) into `out`, locked while
+/// written, each file through its partial name.
+pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayError> {
+    let _lock = crate::folders::FolderLock::acquire(out)?;
+    let figures = out.join("figures");
+    let io = |path: &Path| {
+        let path = path.display().to_string();
+        move |error| DecayError::Io { path, error }
+    };
+    std::fs::create_dir_all(&figures).map_err(io(&figures))?;
+    let write = |name: &str, text: String| -> Result<PathBuf, DecayError> {
+        let path = out.join(name);
+        crate::io::write_atomically(&path, text.as_bytes()).map_err(io(&path))?;
+        Ok(path)
+    };
+    crate::folders::write_case_files(out, &run.plan.case)?;
+    let (times, moments) = (&run.times, &run.moments);
+    let free_start = run.plan.free_start;
+    let duration = times.last().copied().unwrap_or(free_start) - free_start;
+    let wanted = duration * run.plan.omega / (2.0 * PI) * CSV_SAMPLES_PER_PERIOD;
+    let stride = ((times.len() as Real / wanted.max(1.0)).floor() as usize).max(1);
+    let mut text = String::from(DECAY_HEADER);
+    text.push('\n');
+    let n = times.len();
+    for k in (0..n).filter(|k| k % stride == 0 || k + 1 == n) {
+        text.push_str(&format!(
+            "{:.6},{:.6},{:.6e}\n",
+            times[k],
+            times[k] - free_start,
+            moments[k]
+        ));
+    }
+    let csv = write("decay.csv", text)?;
+    let toml = toml::to_string(&run.summary).expect("a summary serialises");
+    let summary = write(
+        "decay.toml",
+        format!("# slosh {} free decay\n{toml}", run.summary.slosh_version),
+    )?;
+    let relative: Vec<Real> = times.iter().map(|t| t - free_start).collect();
+    let oscillation: Vec<Real> = moments.iter().map(|m| m - run.fit.level).collect();
+    let (smooth_t, smooth_y) = &run.fit.smoothed;
+    let envelope = |sign: Real| -> Vec<(Real, Real)> {
+        crate::report::thinned(smooth_t, smooth_t, 1.0)
+            .into_iter()
+            .map(|(t, _)| (t, sign * run.fit.envelope(t)))
+            .collect()
+    };
+    let s = &run.summary;
+    let figures = crate::report::draw_curves(
+        &figures.join("decay"),
+        &format!(
+            "Free decay, {} walls, dp = {} mm: ω_d = {:.4} rad/s, ζ = {:.4}",
+            s.walls,
+            1e3 * s.particle_spacing_m,
+            s.damped_frequency_rad_per_s,
+            s.damping_ratio
+        ),
+        ("t since the tank stopped (s)", "moment − level (N·m/m)"),
+        &[
+            (
+                "moment".to_string(),
+                crate::report::thinned(&relative, &oscillation, 1.0),
+            ),
+            (
+                "smoothed".to_string(),
+                crate::report::thinned(smooth_t, smooth_y, 1.0),
+            ),
+            ("+A0 e^(−ζωt)".to_string(), envelope(1.0)),
+            ("−A0 e^(−ζωt)".to_string(), envelope(-1.0)),
+        ],
+        &[],
+    )?;
+    Ok(DecayOutputs {
+        csv,
+        summary,
+        figures,
+    })
+}
