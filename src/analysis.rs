@@ -365,13 +365,16 @@ impl FreeDecay {
 /// each half cycle bounded by two of them gives its largest |value|, refined by the vertex of
 /// the parabola through it and its two neighbours. A sign change counts only once the signal
 /// has gone past ±`hysteresis` (0 for a smooth signal; above the noise for a noisy one), so
-/// noise near a zero crossing does not split a half cycle. The half cycles before the first
-/// and after the last sign change are incomplete and left out.
+/// noise near a zero crossing does not split a half cycle, and only `min_half_cycle` seconds or
+/// more after the last one that counted (0 for any; a fraction of the expected half period for
+/// a noisy signal). The half cycles before the first and after the last sign change are
+/// incomplete and left out.
 pub fn decay_extrema(
     times: &[Real],
     values: &[Real],
     which: Extrema,
     hysteresis: Real,
+    min_half_cycle: Real,
 ) -> (Vec<Real>, Vec<Real>) {
     let (mut peak_times, mut peaks) = (Vec::new(), Vec::new());
     let n = values.len().min(times.len());
@@ -388,9 +391,11 @@ pub fn decay_extrema(
     let mut sign = 0;
     let mut complete = false;
     let mut largest: Option<usize> = None;
+    let mut changed_at = Real::NEG_INFINITY;
     for k in 0..n {
         let s = side(values[k]);
-        if s != 0 && s != sign {
+        if s != 0 && s != sign && times[k] - changed_at >= min_half_cycle {
+            changed_at = times[k];
             if let (true, Some(at)) = (complete, largest) {
                 if sign > 0 || which == Extrema::Both {
                     let (t, y) = extremum(times, values, at, sign as Real);
@@ -456,11 +461,8 @@ fn least_squares_line(x: &[Real], y: &[Real]) -> (Real, Real) {
     (slope, my - slope * mx)
 }
 
-/// Fits a free decay: its extrema (`decay_extrema`), the first `skip` left out, then the
-/// least-squares lines of their times and of ln|value| against their index, which give the
-/// damped period and the logarithmic decrement, and ζ = δ/√(4π² + δ²) (a linear oscillator's
-/// δ = 2πζ/√(1 − ζ²); e.g. Thomson & Dahleh, *Theory of Vibration with Applications*, §2.6).
-/// Fewer than two extrema left to fit is an error.
+/// Fits a free decay: its extrema (`decay_extrema`, every sign change past ±`hysteresis`
+/// counted) and their fit (`fit_extrema`).
 pub fn fit_free_decay(
     times: &[Real],
     values: &[Real],
@@ -469,8 +471,22 @@ pub fn fit_free_decay(
     skip: usize,
 ) -> Result<FreeDecay, AnalysisError> {
     check_signal(times, values)?;
-    let (peak_times, peak_values) = decay_extrema(times, values, which, hysteresis);
-    let fitted = peak_times.len().saturating_sub(skip);
+    let (peak_times, peak_values) = decay_extrema(times, values, which, hysteresis, 0.0);
+    fit_extrema(peak_times, peak_values, which, skip)
+}
+
+/// Fits a free decay's extrema (times and signed values, of the kind `which`): the first
+/// `skip` left out, then the least-squares lines of their times and of ln|value| against their
+/// index, which give the damped period and the logarithmic decrement, and
+/// ζ = δ/√(4π² + δ²) (a linear oscillator's δ = 2πζ/√(1 − ζ²); e.g. Thomson & Dahleh, *Theory
+/// of Vibration with Applications*, §2.6). Fewer than two extrema left to fit is an error.
+pub fn fit_extrema(
+    peak_times: Vec<Real>,
+    peak_values: Vec<Real>,
+    which: Extrema,
+    skip: usize,
+) -> Result<FreeDecay, AnalysisError> {
+    let fitted = peak_times.len().min(peak_values.len()).saturating_sub(skip);
     if fitted < 2 {
         return Err(AnalysisError::TooFewPeaks {
             found: peak_times.len(),
@@ -506,7 +522,7 @@ pub fn fit_free_decay(
 /// sin(ωw/2)/(ωw/2)), while components near and above 2π/w are cut.
 pub fn moving_average(times: &[Real], values: &[Real], width: Real) -> (Vec<Real>, Vec<Real>) {
     let n = times.len().min(values.len());
-    if n < 2 || !(width > 0.0) {
+    if n < 2 || width.is_nan() || width <= 0.0 {
         return (times[..n].to_vec(), values[..n].to_vec());
     }
     // Prefix integrals at the samples (trapezoids: exact for the piecewise-linear signal).
@@ -700,15 +716,16 @@ mod tests {
         for (k, v) in values.iter_mut().enumerate() {
             *v += if k % 2 == 0 { 0.01 } else { -0.01 };
         }
-        let (noisy, _) = decay_extrema(&times, &values, Extrema::Both, 0.0);
-        let (clean, _) = decay_extrema(&times, &values, Extrema::Both, 0.05);
+        let (noisy, _) = decay_extrema(&times, &values, Extrema::Both, 0.0, 0.0);
+        let (clean, _) = decay_extrema(&times, &values, Extrema::Both, 0.05, 0.0);
+        // A quarter period between counted sign changes: the noise's are samples apart.
+        let quarter = 0.25 * 2.0 * PI / omega_n;
+        let (spaced, _) = decay_extrema(&times, &values, Extrema::Both, 0.0, quarter);
         assert!(noisy.len() > 40, "{} extrema", noisy.len());
         // 10 periods: 19 whole half cycles (±1 for the phase).
-        assert!(
-            (clean.len() as i64 - 19).abs() <= 1,
-            "{} extrema",
-            clean.len()
-        );
+        for found in [clean.len(), spaced.len()] {
+            assert!((found as i64 - 19).abs() <= 1, "{found} extrema");
+        }
     }
 
     #[test]

@@ -3,11 +3,13 @@
 //! smoothly (`motion::Stop`) and the tank is held still while the wave dies out. The liquid's
 //! moment about the roll axis then oscillates about its static value at the first mode's damped
 //! frequency; its extrema give the logarithmic decrement and the damping ratio
-//! (`analysis::fit_free_decay`), set next to the laminar boundary-layer and the bulk
+//! (`analysis::decay_extrema`, `analysis::fit_extrema`), set next to the laminar boundary-layer and the bulk
 //! artificial-viscosity estimates (`linear_theory::laminar_damping`,
 //! `linear_theory::bulk_damping_ratio`).
 
-use crate::analysis::{fit_free_decay, moving_average, AnalysisError, Extrema, FreeDecay};
+use crate::analysis::{
+    decay_extrema, fit_extrema, moving_average, AnalysisError, Extrema, FreeDecay,
+};
 use crate::case::{Case, CaseError};
 use crate::linear_theory::{bulk_damping_ratio, laminar_damping, LaminarDamping};
 use crate::motion::{Stop, TankMotion};
@@ -25,10 +27,18 @@ pub const WATER_KINEMATIC_VISCOSITY: Real = 1.0e-6;
 const CSV_SAMPLES_PER_PERIOD: Real = 400.0;
 
 /// Half cycles of the smoothed moment count only once it passes this fraction of its largest
-/// |value| (the hysteresis of `analysis::decay_extrema`): below it the moment's residual noise
-/// and the drift of its level (0.4% of the first extremum in the paper's case at dp = 5 mm)
-/// are no longer small against the mode.
+/// |value| (the hysteresis of `analysis::decay_extrema`): below it the drift of the moment's
+/// level (0.4-0.8% of the first extremum in the paper's case at dp = 5 mm) is no longer small
+/// against the mode.
 const FLOOR_FRACTION: Real = 0.02;
+
+/// Moving averages over a quarter period applied in turn: their gain on the mode is
+/// (sin(π/4)/(π/4))³ = 0.73, at 4ω zero, and above it falls like (ω/ω')³.
+const SMOOTHING_PASSES: usize = 3;
+
+/// The extrema are the mode's while successive ones are half a period apart within this
+/// fraction (a damped frequency 25% off ω_1 would no longer be the first mode's).
+const REGULARITY: Real = 0.25;
 
 /// What `slosh decay` runs; `None` takes the case's value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,7 +52,9 @@ pub struct DecayOptions {
     pub forced_periods: Real,
     /// Periods of 2π/ω with the tank held still after the stop.
     pub free_periods: Real,
-    /// Leading extrema left out of the fit (higher modes die out in them).
+    /// Leading extrema of the smoothed moment left out of the fit (higher modes die out in
+    /// them). The smoothing already starts 3/8 of a period into the free part, so 1 leaves out
+    /// the first half cycle and a half.
     pub skip_extrema: usize,
     /// Kinematic viscosity ν of the liquid for the laminar estimate (m²/s).
     pub kinematic_viscosity: Real,
@@ -55,7 +67,7 @@ impl Default for DecayOptions {
             amplitude_deg: None,
             forced_periods: 4.0,
             free_periods: 15.0,
-            skip_extrema: 2,
+            skip_extrema: 1,
             kinematic_viscosity: WATER_KINEMATIC_VISCOSITY,
         }
     }
@@ -315,7 +327,7 @@ pub struct DecaySummary {
     /// The extrema's times from the free part's start (s).
     pub extremum_times_s: Vec<Real>,
     /// The smoothed moment less the level there (N·m/m; the raw mode's extrema times
-    /// `FreeFit::gain`, about 0.9).
+    /// `FreeFit::gain`, about 0.73).
     pub extremum_moments_nm_per_m: Vec<Real>,
     /// The estimates next to ζ.
     pub estimates: DampingEstimates,
@@ -352,7 +364,7 @@ pub struct FreeFit {
     pub decay: FreeDecay,
     /// The level the moment oscillates about (N·m/m): its mean over the last period.
     pub level: Real,
-    /// The moving average's width (s).
+    /// Each moving average's width (s).
     pub smoothing: Real,
     /// The hysteresis of the sign changes (N·m/m), below which half cycles are not counted.
     pub floor: Real,
@@ -361,11 +373,12 @@ pub struct FreeFit {
 }
 
 impl FreeFit {
-    /// The moving average's gain on the mode, sin(ω_d w/2)/(ω_d w/2) (its decay over the
-    /// window, ζ-small, left out): the smoothed moment's extrema are the raw mode's times this.
+    /// The moving averages' gain on the mode, (sin(ω_d w/2)/(ω_d w/2))^passes (its decay over
+    /// the window, ζ-small, left out): the smoothed moment's extrema are the raw mode's times
+    /// this.
     pub fn gain(&self) -> Real {
         let half = 0.5 * self.decay.damped_frequency * self.smoothing;
-        half.sin() / half
+        (half.sin() / half).powi(SMOOTHING_PASSES as i32)
     }
 
     /// The fitted envelope A0 e^{−ζω_n t} on the raw moment's scale (N·m/m), t from the free
@@ -377,12 +390,14 @@ impl FreeFit {
 
 /// Fits the free part of `period` (s): the moment less its level (its mean over the last
 /// period, where the wave has died down or averages out: a decaying sinusoid's mean over a
-/// period is ζ-small), smoothed by a moving average over a quarter period
-/// (`analysis::moving_average`: it keeps the mode's frequency and decay rate and cuts the
-/// moment's noise of impacts and sound waves), against the time since the free part's start.
-/// Half cycles count once past `FLOOR_FRACTION` of the largest |smoothed| (the hysteresis of
-/// `analysis::decay_extrema`), so the fit ends where the mode drowns in the noise; the first
-/// `skip` extrema are left out.
+/// period is ζ-small), smoothed by `SMOOTHING_PASSES` moving averages over a quarter period
+/// each (`analysis::moving_average`: they keep the mode's frequency and decay rate and cut the
+/// moment's noise of impacts and sound waves, which with the dummy walls is larger than the
+/// mode), against the time since the free part's start. A half cycle counts once the smoothed
+/// moment passes `FLOOR_FRACTION` of its largest |value| and a quarter period after the last
+/// sign change (`analysis::decay_extrema`); the extrema are the mode's while their spacing stays
+/// within `REGULARITY` of half the period, and the fit (`analysis::fit_extrema`) stops at the
+/// first that is not: past it the mode has drowned in the noise. The first `skip` are left out.
 pub fn analyse_free_part(
     times: &[Real],
     moments: &[Real],
@@ -391,13 +406,23 @@ pub fn analyse_free_part(
     skip: usize,
 ) -> Result<FreeFit, AnalysisError> {
     let level = trailing_mean(times, moments, period);
-    let relative: Vec<Real> = times.iter().map(|t| t - free_start).collect();
-    let oscillation: Vec<Real> = moments.iter().map(|m| m - level).collect();
+    let mut t: Vec<Real> = times.iter().map(|t| t - free_start).collect();
+    let mut y: Vec<Real> = moments.iter().map(|m| m - level).collect();
     let smoothing = 0.25 * period;
-    let (t, y) = moving_average(&relative, &oscillation, smoothing);
+    for _ in 0..SMOOTHING_PASSES {
+        (t, y) = moving_average(&t, &y, smoothing);
+    }
     let largest = y.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
     let floor = FLOOR_FRACTION * largest;
-    let decay = fit_free_decay(&t, &y, Extrema::Both, floor, skip)?;
+    let (mut peak_times, mut peak_values) =
+        decay_extrema(&t, &y, Extrema::Both, floor, 0.25 * period);
+    let regular = peak_times
+        .windows(2)
+        .position(|w| ((w[1] - w[0]) / (0.5 * period) - 1.0).abs() > REGULARITY)
+        .map_or(peak_times.len(), |k| k + 1);
+    peak_times.truncate(regular);
+    peak_values.truncate(regular);
+    let decay = fit_extrema(peak_times, peak_values, Extrema::Both, skip)?;
     Ok(FreeFit {
         decay,
         level,

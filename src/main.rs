@@ -99,8 +99,8 @@ enum Command {
         /// Periods with the tank held still after the stop (half a period).
         #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
         free_periods: Real,
-        /// Leading extrema (maxima and minima) of the free part left out of the fit.
-        #[arg(long, default_value_t = 2)]
+        /// Leading extrema (maxima and minima) of the smoothed free part left out of the fit.
+        #[arg(long, default_value_t = 1)]
         skip_extrema: usize,
         /// Kinematic viscosity of the liquid for the laminar estimate (m²/s).
         #[arg(
