@@ -597,3 +597,102 @@ pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayErro
         figures,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_options_are_refused_naming_the_flag_and_value() {
+        let case = Case::paper();
+        let cases = [
+            (
+                DecayOptions {
+                    free_periods: -1.0,
+                    ..DecayOptions::default()
+                },
+                "--free-periods -1",
+            ),
+            (
+                DecayOptions {
+                    forced_periods: Real::NAN,
+                    ..DecayOptions::default()
+                },
+                "--forced-periods NaN",
+            ),
+            (
+                DecayOptions {
+                    omega: Some(0.0),
+                    ..DecayOptions::default()
+                },
+                "--omega 0",
+            ),
+            (
+                DecayOptions {
+                    amplitude_deg: Some(Real::INFINITY),
+                    ..DecayOptions::default()
+                },
+                "--amplitude inf",
+            ),
+            (
+                DecayOptions {
+                    kinematic_viscosity: -1e-6,
+                    ..DecayOptions::default()
+                },
+                "--viscosity -0.000001",
+            ),
+        ];
+        for (options, start) in cases {
+            let message = plan(&case, &options).unwrap_err().to_string();
+            assert!(message.starts_with(start), "{message}");
+        }
+    }
+
+    #[test]
+    fn the_plan_rolls_at_omega_1_stops_at_a_whole_period_and_holds_still() {
+        let case = Case::paper();
+        let p = plan(&case, &DecayOptions::default()).unwrap();
+        let omega_1 = case.first_sloshing_frequency();
+        let period = 2.0 * PI / omega_1;
+        assert_eq!(p.omega, omega_1);
+        // 4 forced periods, half a period of stop, 15 still: exact multiples up to rounding.
+        assert!((p.stop.start - 4.0 * period).abs() < 1e-12);
+        assert!((p.free_start - 4.5 * period).abs() < 1e-12);
+        assert!((p.end - 19.5 * period).abs() < 1e-12);
+        let motion = p.motion();
+        // The case's 6° until the stop, then still.
+        let peak = motion.pose(3.25 * period).angle;
+        assert!((peak - 6.0_f64.to_radians()).abs() < 1e-12, "{peak}");
+        let still = motion.pose(p.free_start + 0.1);
+        assert_eq!((still.angle, still.angular_velocity), (0.0, 0.0));
+        assert_eq!(motion.acceleration(p.free_start + 0.1).1, 0.0);
+    }
+
+    #[test]
+    fn a_synthetic_free_part_about_an_offset_level_gives_its_damping_back() {
+        let (zeta, omega_n): (Real, Real) = (0.03, 2.65);
+        let omega_d = omega_n * (1.0 - zeta * zeta).sqrt();
+        let period = 2.0 * PI / omega_n;
+        let start = 10.0;
+        let times: Vec<Real> = (0..200_000).map(|k| start + k as Real * 2e-4).collect();
+        // Decaying mode about a level of 0.3, plus a 40 rad/s ripple of 30% of the mode.
+        let moments: Vec<Real> = times
+            .iter()
+            .map(|t| {
+                let s = t - start;
+                0.3 + 5.0 * (-zeta * omega_n * s).exp() * (omega_d * s).cos()
+                    + 1.5 * (40.0 * s).sin()
+            })
+            .collect();
+        let fit = analyse_free_part(&times, &moments, start, period, 1).unwrap();
+        // The filters keep e^{(−σ+iω)t} exactly; they pass |sin x/x|³ < 1e-3 of the ripple
+        // (x = 40 w/2 ≈ 11.9) and the level is off by ζ-small: 2% on ζ, 0.5% on ω_d.
+        assert!((fit.level - 0.3).abs() < 0.05, "{}", fit.level);
+        assert!(
+            (fit.decay.damping_ratio / zeta - 1.0).abs() < 0.02,
+            "{:?}",
+            fit.decay
+        );
+        assert!((fit.decay.damped_frequency / omega_d - 1.0).abs() < 0.005);
+    }
+}
