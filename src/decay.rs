@@ -518,9 +518,9 @@ pub struct DecayOutputs {
 }
 
 /// Writes decay.csv (the free part, about `CSV_SAMPLES_PER_PERIOD` samples per period),
-/// decay.toml, the case (case.toml) and figures/decay (the moment less its static value against
-/// the time since the stop, with the fitted envelope ±A0 e^{−ζω_n t}) into `out`, locked while
-/// written, each file through its partial name.
+/// decay.toml, the case (case.toml) and figures/decay (the moment less its level against the
+/// time since the tank stopped, smoothed and raw, with the fitted envelope ±A0 e^{−ζω_n t} over
+/// the fitted extrema) into `out`, locked while written, each file through its partial name.
 pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayError> {
     let _lock = crate::folders::FolderLock::acquire(out)?;
     let figures = out.join("figures");
@@ -560,9 +560,16 @@ pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayErro
     let relative: Vec<Real> = times.iter().map(|t| t - free_start).collect();
     let oscillation: Vec<Real> = moments.iter().map(|m| m - run.fit.level).collect();
     let (smooth_t, smooth_y) = &run.fit.smoothed;
+    // The envelope over the fitted extrema only: extrapolated before them it would dwarf the
+    // moment when the decay is fast.
+    let decay = &run.fit.decay;
+    let fitted = (decay.peak_times.get(decay.skipped).copied())
+        .zip(decay.peak_times.last().copied())
+        .unwrap_or((0.0, 0.0));
     let envelope = |sign: Real| -> Vec<(Real, Real)> {
         crate::report::thinned(smooth_t, smooth_t, 1.0)
             .into_iter()
+            .filter(|(t, _)| (fitted.0..=fitted.1).contains(t))
             .map(|(t, _)| (t, sign * run.fit.envelope(t)))
             .collect()
     };
