@@ -83,8 +83,9 @@ struct Constants {
     settling_damping_rate: Real,
     /// The tank as drawn.
     tank: TankShape,
-    /// The rectangle a fluid particle beyond has left the tank (`setup::containment_rectangle`).
-    containment: TankShape,
+    /// The rectangle of the wall particles (the tank, or the tank grown by the offset): a
+    /// particle beyond it has left the tank.
+    wall_rectangle: TankShape,
     open_top: bool,
 }
 
@@ -435,7 +436,7 @@ impl ParticleSystem for Dynamics<'_> {
         let pose = self.clock.motion.pose(self.clock.time);
         error::check_particles(
             self.fluid,
-            &self.constants.containment,
+            &self.constants.wall_rectangle,
             self.constants.open_top,
             &pose,
             self.clock.time,

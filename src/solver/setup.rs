@@ -115,7 +115,7 @@ impl Simulation {
                 settling_damping_rate: SETTLING_DAMPING
                     * (GRAVITY / case.sph.particle_spacing).sqrt(),
                 tank,
-                containment: containment_rectangle(case),
+                wall_rectangle,
                 open_top: case.tank.open_top,
             },
         };
@@ -152,8 +152,11 @@ pub fn wall_gap(case: &Case) -> Real {
 pub fn boundary_offset(case: &Case) -> Real {
     if case.sph.walls == WallKind::Dummy {
         // The dummy particles fill a band behind the drawn walls; the rectangle is that of
-        // their first layer's centres, dp/2 outside (a liquid particle may cross the wall face,
-        // held by the band's pressure, as by any fluid neighbour: `containment_rectangle`).
+        // their first layer's centres, dp/2 outside, beyond which a particle has left the
+        // tank: a liquid particle may cross the wall face by a little, held by the band's
+        // pressure, as by any fluid neighbour, but one past the first layer is in the wall (a
+        // dam-break particle that crossed it by 0.01 dp slid up inside the band, between dp/2
+        // and h deep, to the top of the tank).
         return 0.5 * case.sph.particle_spacing;
     }
     match case.sph.boundary_placement {
@@ -169,24 +172,6 @@ fn fluid_inset(case: &Case) -> Real {
         return 0.5 * case.sph.particle_spacing;
     }
     wall_standoff(case) - boundary_offset(case)
-}
-
-/// The rectangle a fluid particle has left the tank beyond. The repulsive walls: the rectangle
-/// of their particles. The dummy walls: the drawn tank grown by h, the middle of their band
-/// (≥ 2h thick): up to there a particle has more band behind it than in front of it and the
-/// band's pressure pushes it back; beyond, the band's outer part is the smaller and pushes it
-/// on out, so a particle past the middle has left (the first layer's centres, dp/2 behind the
-/// face, were too early: a particle of an impact crossed them by 0.01 dp).
-fn containment_rectangle(case: &Case) -> TankShape {
-    if case.sph.walls != WallKind::Dummy {
-        return boundary_tank(case);
-    }
-    let h = case.smoothing_length();
-    TankShape {
-        breadth: case.tank.breadth + 2.0 * h,
-        height: case.tank.height + 2.0 * h,
-        bottom_above_axis: case.tank.bottom_above_axis - h,
-    }
 }
 
 /// The rectangle the boundary particles line: the tank grown by the boundary offset.

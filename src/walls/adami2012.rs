@@ -38,16 +38,17 @@
 //!   viscosity.
 //!
 //! The continuity equation keeps the rigid v_w with either. The pair
-//! term stays central, so the balances below hold. Two departures from the paper, both "no
-//! tension at the wall":
-//! - the extrapolated pressure is floored at zero (where the free surface meets a wall eq. 27
-//!   can turn negative, and a wall in tension pulls the contact line's particles into its band:
-//!   they left the tank through the side wall within 10 s of a 0.5° heel);
-//! - a wall pair's pressure term p_i/ρ_i² + p_w/ρ_w² is floored at zero, so a wall pair only
-//!   pushes: a dam-break jet tip running up a wall stretches to ρ ≈ 0.93 ρ0, and its own
-//!   tension pulled it into the band through every wall pair it had (Buchner and Lobovsky
-//!   stopped with a particle in the wall). Flooring the fluid's term alone instead cost 8% of
-//!   the 0.5° moment at 2.0 rad/s (docs/fidelity.md).
+//! term stays central, so the balances below hold. The extrapolated pressure is floored at
+//! zero (a departure from eq. 27: where the free surface meets a wall it can turn negative, and
+//! a wall in tension pulls the contact line's particles into its band: they left the tank
+//! through the side wall within 10 s of a 0.5° heel). The fluid particle's own pressure is not
+//! floored: a particle in tension is still pulled by the wall. That is what lets a dam-break
+//! jet tip, stretched to ρ ≈ 0.93 ρ0 as it runs up a wall, into the band without density
+//! diffusion (Buchner, Lobovsky with Wendland C2; with δ-SPH it does not happen). A wall pair
+//! that only pushes cures those impacts, but it cost the small-amplitude moment its accuracy
+//! at the paper's resolution (0.5° at 2.0 rad/s, Wendland C2, 2.8 mm: 0.914 of linear theory
+//! with the pair's pressure term floored, 0.891 with the fluid's term floored, 0.971 without;
+//! docs/fidelity.md), so it is not used.
 //!
 //! Every wall term is a pair force along r_iw, so the load on the tank is exactly the reaction
 //! of what the walls do to the liquid (action equals reaction): the force of wall particle a on
@@ -204,12 +205,13 @@ impl DummyWalls {
         let pi = self
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
-        // No tension at the wall: a wall pair only pushes. A fluid particle in tension (a
-        // stretched jet tip running up a wall, ρ 7% below ρ0) would otherwise be pulled into
-        // the band by every wall particle it sees. The pair's pressure term is floored, not the
-        // fluid's alone, so that a pair that pushes is as Adami et al. have it.
-        let pressure = (i.pressure_term + self.pressure_term[a]).max(0.0);
-        (self.mass * (pressure + pi) * grad, dx, dy)
+        // Eq. (5) as Adami et al. have it: a fluid particle in tension is pulled by the wall
+        // (flooring this pair term cost 8.6% of the 0.5° moment at 2.0 rad/s; module doc).
+        (
+            self.mass * (i.pressure_term + self.pressure_term[a] + pi) * grad,
+            dx,
+            dy,
+        )
     }
 }
 
