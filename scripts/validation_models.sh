@@ -24,21 +24,21 @@ models=(
     "dummy, Wendland C2|--walls dummy --kernel wendland-c2"
     "dummy, Wendland C2, δ = 0.1|--walls dummy --kernel wendland-c2 --diffusion 0.1"
 )
-folders=()
+columns=()
 for entry in "${models[@]}"; do
     name=${entry%%|*}
     flags=${entry#*|}
-    folder="$work/model$(( ${#folders[@]} + 1 ))"
-    folders+=("$folder")
+    folder="$work/model$(( ${#columns[@]} + 1 ))"
+    columns+=("$name|$folder")
     echo "validating: $name (slosh validate --refine $refine $flags)" >&2
     # A case that stops is a row of the report, not the end of the table.
     # shellcheck disable=SC2086
     "$slosh" validate --refine "$refine" $flags --out "$folder" >&2 || true
 done
-python3 - "${folders[@]}" <<'PY'
+python3 - "${columns[@]}" <<'PY'
 import csv, sys
-folders = sys.argv[1:]
-names = ["repulsive", "dummy", "dummy, δ = 0.1", "dummy, Wendland C2", "dummy, Wendland C2, δ = 0.1"]
+names = [c.split("|")[0] for c in sys.argv[1:]]
+folders = [c.split("|", 1)[1] for c in sys.argv[1:]]
 tables = []
 for folder in folders:
     rows = {}
@@ -59,7 +59,7 @@ for rows in tables:
     for k in rows:
         if k not in keys:
             keys.append(k)
-print("| case | comparison | " + " | ".join(names[: len(folders)]) + " |")
+print("| case | comparison | " + " | ".join(names) + " |")
 print("|---|---|" + "---|" * len(folders))
 for k in keys:
     print(f"| {k[0]} | {k[1]} | " + " | ".join(t.get(k, "not run") for t in tables) + " |")
