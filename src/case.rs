@@ -298,52 +298,7 @@ impl std::str::FromStr for WallKind {
     }
 }
 
-/// The slip condition of the dummy walls (`sph.wall_slip`), after Adami, Hu & Adams 2012
-/// (`walls::adami2012`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum WallSlip {
-    /// Free slip: only the normal part of the liquid's velocity relative to the wall enters the
-    /// artificial viscosity, which damps the approach to a wall and not a slide along it.
-    #[default]
-    Free,
-    /// No slip (Adami et al. 2012, eqs. 22-23): each wall particle's velocity in the viscosity
-    /// is ṽ_w = 2 v_w − v̂_w, the rigid velocity v_w mirrored about the Shepard-smoothed fluid
-    /// velocity v̂_w around it, and the full relative velocity enters Π: the artificial
-    /// viscosity then drags the liquid along the wall as a kinematic viscosity would.
-    NoSlip,
-}
-
-impl WallSlip {
-    /// The case-file spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            WallSlip::Free => "free",
-            WallSlip::NoSlip => "no-slip",
-        }
-    }
-
-    /// Whether this is the default, free slip.
-    pub fn is_free(&self) -> bool {
-        *self == WallSlip::Free
-    }
-
-    /// Every condition, in the order the docs list them.
-    pub const ALL: [WallSlip; 2] = [WallSlip::Free, WallSlip::NoSlip];
-}
-
-impl std::str::FromStr for WallSlip {
-    type Err = String;
-
-    /// The case-file spellings, for the command line.
-    fn from_str(text: &str) -> Result<Self, String> {
-        match text {
-            "free" => Ok(WallSlip::Free),
-            "no-slip" => Ok(WallSlip::NoSlip),
-            other => Err(format!("unknown wall slip `{other}`: free or no-slip")),
-        }
-    }
-}
+pub use crate::sph::viscosity::WallSlip;
 
 /// How the particles are advanced in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]

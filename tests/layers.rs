@@ -79,6 +79,7 @@ const LAYERS: &[Layer] = &[
         modules: &[
             "probes",
             "run",
+            "decay",
             "io",
             "resources",
             "folders",

@@ -59,7 +59,6 @@
 use super::pairs::WallPairs;
 use super::particles::BoundaryParticles;
 use super::{FluidSide, TankInstant, WallModel, WallSetup};
-use crate::case::WallSlip;
 use crate::geometry::TankShape;
 use crate::motion::Pose;
 use crate::sph::eos::Tait;
@@ -68,7 +67,7 @@ use crate::sph::loads::BoundaryReaction;
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::sph::shifting::ShiftSums;
-use crate::sph::viscosity::ArtificialViscosity;
+use crate::sph::viscosity::{ArtificialViscosity, WallSlip};
 use crate::{Real, GRAVITY};
 
 /// The rigid motion of the tank at the current placement, for the wall velocities and the
