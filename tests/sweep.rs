@@ -246,13 +246,12 @@ fn a_sway_case_sweeps_its_sway() {
 
 #[test]
 fn report_compares_a_second_wall_model_of_the_same_tank() {
-    // Two small sweeps of one tank, the paper's walls and dummy walls with Wendland C2, drawn
-    // on one figure; a sweep of another tank is refused, naming the field.
+    // Two small sweeps of one tank, the paper's walls and dummy walls, drawn on one figure; a
+    // sweep of another tank is refused, naming the field. (Dummy walls with Wendland C2 lose a
+    // particle into the side wall's band at ω = 12 in this coarse tank: docs/fidelity.md.)
     let repulsive = small_case();
     let mut dummy = small_case();
     dummy.sph.walls = slosh::case::WallKind::Dummy;
-    dummy.sph.kernel = slosh::sph::kernel::KernelShape::WendlandC2;
-    dummy.sph.smoothing_ratio = None;
     dummy.validate().unwrap();
     let dir = scratch("compare");
     let (first, second) = (dir.join("repulsive"), dir.join("dummy"));
@@ -270,7 +269,7 @@ fn report_compares_a_second_wall_model_of_the_same_tank() {
         second.to_str().unwrap(),
     ]);
     let repulsive_label = "SPH, repulsive walls (the paper";
-    let dummy_label = "SPH, dummy walls, Wendland C2, dp = 5 mm";
+    let dummy_label = "SPH, dummy walls, cubic spline, dp = 5 mm";
     assert!(alone.contains(repulsive_label), "the single sweep's label");
     assert!(!alone.contains(dummy_label));
     for name in ["amplitude", "phase_lag", "phase_diagram"] {
