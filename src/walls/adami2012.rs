@@ -214,6 +214,17 @@ impl DummyWalls {
     }
 }
 
+/// Eq. (27) from its sums [Σ W, Σ p W, Σ ρ r_x W, Σ ρ r_y W] (Σ W > 0) and the wall's
+/// acceleration a_w: [Σ p W + (g − a_w)·Σ ρ r W] / Σ W with g = (0, −g), floored at zero. No
+/// tension at the wall: where the free surface meets a wall the extrapolation can turn
+/// negative, and a wall that pulls sucks the contact line's particles into its band (they left
+/// the tank through the side wall within 10 s of a 0.5° heel).
+fn extrapolated_pressure(sums: [Real; 4], acceleration: [Real; 2]) -> Real {
+    let [weight, pressure, rho_rx, rho_ry] = sums;
+    let [ax, ay] = acceleration;
+    ((pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight).max(0.0)
+}
+
 /// What a wall pair needs of its fluid particle.
 #[derive(Debug, Clone, Copy)]
 struct FluidPoint {
@@ -336,6 +347,8 @@ impl WallModel for DummyWalls {
             *s = [0.0; 6];
         }
         let b = &self.particles;
+        // The fluid velocities of eq. (22) only matter with no slip.
+        let no_slip = self.slip == WallSlip::NoSlip;
         for i in 0..f.len() {
             for &a in self.pairs.of(i) {
                 let a = a as usize;
@@ -349,30 +362,27 @@ impl WallModel for DummyWalls {
                 s[1] += f.pressure[i] * w;
                 s[2] += f.density[i] * rx * w;
                 s[3] += f.density[i] * ry * w;
-                s[4] += fluid_vx[i] * w;
-                s[5] += fluid_vy[i] * w;
+                if no_slip {
+                    s[4] += fluid_vx[i] * w;
+                    s[5] += fluid_vy[i] * w;
+                }
             }
         }
         for a in 0..b.len() {
             let [weight, pressure, rho_rx, rho_ry, vx_sum, vy_sum] = self.sums[a];
             let p = if weight > 0.0 {
-                let [ax, ay] = self.motion.acceleration_at([b.x[a], b.y[a]]);
-                // (g − a_w)·Σ ρ_f r_wf W_wf with g = (0, −g).
-                (pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight
+                let acceleration = self.motion.acceleration_at([b.x[a], b.y[a]]);
+                extrapolated_pressure([weight, pressure, rho_rx, rho_ry], acceleration)
             } else {
                 0.0
             };
-            // No tension at the wall: where the free surface meets a wall the extrapolation
-            // can turn negative, and a wall that pulls sucks the contact line's particles into
-            // its band (they left the tank through the side wall within 10 s of a 0.5° heel).
-            let p = p.max(0.0);
             let rho = self.eos.density(p);
             self.pressure[a] = p;
             self.density[a] = rho;
             self.pressure_term[a] = p / (rho * rho);
             // Eq. (23) with eq. (22)'s v̂_w = Σ v_f W / Σ W; a wall particle without fluid
             // neighbours (it has no pair term either) keeps its rigid velocity.
-            (self.no_slip_vx[a], self.no_slip_vy[a]) = if weight > 0.0 {
+            (self.no_slip_vx[a], self.no_slip_vy[a]) = if no_slip && weight > 0.0 {
                 (
                     2.0 * self.vx[a] - vx_sum / weight,
                     2.0 * self.vy[a] - vy_sum / weight,
@@ -503,7 +513,6 @@ impl WallModel for DummyWalls {
             return None;
         }
         let point = self.pose.to_earth(tank_point);
-        let [ax, ay] = self.motion.acceleration_at(point);
         let support = kernel.support_radius();
         let (mut weight, mut pressure, mut rho_rx, mut rho_ry) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..fluid.len() {
@@ -520,8 +529,12 @@ impl WallModel for DummyWalls {
         }
         // Floored at zero as the wall particles' own pressure is: the wall carries no tension,
         // so a sensor on it reads none.
-        (weight > 0.0)
-            .then(|| ((pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight).max(0.0))
+        (weight > 0.0).then(|| {
+            extrapolated_pressure(
+                [weight, pressure, rho_rx, rho_ry],
+                self.motion.acceleration_at(point),
+            )
+        })
     }
 }
 
