@@ -1,9 +1,10 @@
 //! The speed benchmark behind `slosh bench`: the default case rolled at ω_1 for a fixed
 //! simulated time at a chosen resolution, through the same code path as `slosh run`.
 
-use crate::case::{Case, WallKind};
+use crate::case::{Case, ModelOverride, WallKind};
 use crate::run::{run_motion, RunError, Silent};
 use crate::solver::Simulation;
+use crate::sph::kernel::KernelShape;
 use crate::Real;
 use std::time::Instant;
 
@@ -30,6 +31,12 @@ pub struct BenchRow {
     pub neighbors_per_particle: Real,
     /// The wall model (`sph.walls`).
     pub walls: WallKind,
+    /// The kernel (`sph.kernel`).
+    pub kernel: KernelShape,
+    /// h/dp.
+    pub smoothing_ratio: Real,
+    /// δ of the density diffusion (0: none).
+    pub density_diffusion: Real,
 }
 
 impl BenchRow {
@@ -44,12 +51,12 @@ impl BenchRow {
     }
 
     /// CSV header matching `to_csv`.
-    pub const CSV_HEADER: &'static str = "fluid_particles,boundary_particles,threads,steps,mean_dt_s,wall_s,wall_s_per_sim_s,particle_steps_per_s,peak_memory_MiB,list_rebuilds,neighbors_per_particle,walls";
+    pub const CSV_HEADER: &'static str = "fluid_particles,boundary_particles,threads,steps,mean_dt_s,wall_s,wall_s_per_sim_s,particle_steps_per_s,peak_memory_MiB,list_rebuilds,neighbors_per_particle,walls,kernel,smoothing_ratio,density_diffusion";
 
     /// The row as CSV.
     pub fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{},{:.4e},{:.3},{:.3},{:.4e},{},{},{:.2},{}",
+            "{},{},{},{},{:.4e},{:.3},{:.3},{:.4e},{},{},{:.2},{},{},{},{}",
             self.fluid_particles,
             self.boundary_particles,
             self.threads,
@@ -64,13 +71,16 @@ impl BenchRow {
             self.list_rebuilds,
             self.neighbors_per_particle,
             self.walls.name(),
+            self.kernel.name(),
+            self.smoothing_ratio,
+            self.density_diffusion,
         )
     }
 
     /// Parses `to_csv`.
     pub fn from_csv(line: &str) -> Option<Self> {
         let f: Vec<&str> = line.trim().split(',').collect();
-        if f.len() != 12 {
+        if f.len() != 15 {
             return None;
         }
         Some(Self {
@@ -84,21 +94,24 @@ impl BenchRow {
             list_rebuilds: f[9].parse().ok()?,
             neighbors_per_particle: f[10].parse().ok()?,
             walls: f[11].parse().ok()?,
+            kernel: f[12].parse().ok()?,
+            smoothing_ratio: f[13].parse().ok()?,
+            density_diffusion: f[14].parse().ok()?,
         })
     }
 }
 
 /// The case at about `fluid_particles` fluid particles: dp and the boundary spacing scaled
 /// together from the case's, the roll at ω_1, `simulated_time` seconds of motion, and the
-/// wall model `walls`.
+/// model choices `model` over the case's own.
 pub fn case_for(
     base: &Case,
     fluid_particles: usize,
     simulated_time: Real,
-    walls: WallKind,
+    model: &ModelOverride,
 ) -> Case {
     let mut case = base.clone();
-    case.sph.walls = walls;
+    model.apply(&mut case.sph);
     let area = case.tank.breadth * case.liquid.depth;
     let dp = (area / fluid_particles.max(1) as Real).sqrt();
     let ratio = dp / case.sph.particle_spacing;
@@ -155,6 +168,9 @@ pub fn bench_one(case: &Case, warmup_steps: u64) -> Result<BenchRow, RunError> {
         neighbors_per_particle: motion.neighbor_pairs as Real
             / motion.fluid_particles.max(1) as Real,
         walls: case.sph.walls,
+        kernel: case.sph.kernel,
+        smoothing_ratio: case.sph.smoothing_ratio(),
+        density_diffusion: case.sph.density_diffusion,
     })
 }
 
@@ -190,14 +206,14 @@ pub fn time_in_child(
     threads: usize,
     sim_time: Real,
     warmup_steps: u64,
-    walls: WallKind,
+    model: &ModelOverride,
 ) -> Result<(String, BenchRow), BenchError> {
     let output = std::process::Command::new(exe)
         .args(["--threads", &threads.to_string(), "bench-one"])
         .args(["--particles", &particles.to_string()])
         .args(["--sim-time", &sim_time.to_string()])
         .args(["--warmup-steps", &warmup_steps.to_string()])
-        .args(["--walls", walls.name()])
+        .args(model.flags().split_whitespace())
         .output()
         .map_err(BenchError::Spawn)?;
     if !output.status.success() {

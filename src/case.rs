@@ -331,6 +331,59 @@ impl Integrator {
     }
 }
 
+/// Model choices laid over a case's own (`slosh validate` and `slosh bench`: `--walls --kernel
+/// --smoothing-ratio --diffusion`), to set the models side by side; None keeps the case's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ModelOverride {
+    /// `sph.walls`.
+    pub walls: Option<WallKind>,
+    /// `sph.kernel`, at its default h/dp unless `smoothing_ratio` is given.
+    pub kernel: Option<crate::sph::kernel::KernelShape>,
+    /// `sph.smoothing_ratio` (h/dp).
+    pub smoothing_ratio: Option<Real>,
+    /// `sph.density_diffusion` (δ).
+    pub density_diffusion: Option<Real>,
+}
+
+impl ModelOverride {
+    /// Lays the choices over `sph`.
+    pub fn apply(&self, sph: &mut SphSection) {
+        if let Some(walls) = self.walls {
+            sph.walls = walls;
+        }
+        if let Some(kernel) = self.kernel {
+            // At the kernel's own default h/dp unless the override names one.
+            sph.kernel = kernel;
+            sph.smoothing_ratio = None;
+        }
+        if let Some(ratio) = self.smoothing_ratio {
+            sph.smoothing_ratio = Some(ratio);
+        }
+        if let Some(delta) = self.density_diffusion {
+            sph.density_diffusion = delta;
+        }
+    }
+
+    /// The overrides as the command-line flags that set them (" --walls dummy …"), empty when
+    /// none.
+    pub fn flags(&self) -> String {
+        let mut flags = String::new();
+        if let Some(w) = self.walls {
+            flags += &format!(" --walls {}", w.name());
+        }
+        if let Some(k) = self.kernel {
+            flags += &format!(" --kernel {}", k.name());
+        }
+        if let Some(r) = self.smoothing_ratio {
+            flags += &format!(" --smoothing-ratio {r}");
+        }
+        if let Some(d) = self.density_diffusion {
+            flags += &format!(" --diffusion {d}");
+        }
+        flags
+    }
+}
+
 impl SphSection {
     /// h/dp in use: the case's, or the kernel's default.
     pub fn smoothing_ratio(&self) -> Real {

@@ -186,12 +186,29 @@ enum Command {
         /// Wall models (`sph.walls`) to time, each at every particle count and thread count.
         #[arg(long, value_delimiter = ',', default_value = "repulsive,dummy")]
         walls: Vec<WallKind>,
+        /// Kernels (`sph.kernel`) to time, each with every wall model, at the kernel's default
+        /// h/dp unless `--smoothing-ratio`.
+        #[arg(long, value_delimiter = ',', default_value = "cubic-spline")]
+        kernel: Vec<slosh::sph::kernel::KernelShape>,
+        /// h/dp of every configuration (`sph.smoothing_ratio`); each kernel's default when
+        /// omitted.
+        #[arg(long, allow_negative_numbers = true)]
+        smoothing_ratio: Option<Real>,
+        /// δ of the density diffusion to time (`sph.density_diffusion`, 0 for none), each with
+        /// every wall model and kernel.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "0",
+            allow_negative_numbers = true
+        )]
+        diffusion: Vec<Real>,
         /// Also write the table as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
         /// Instead of the table, time the whole default sweep (the paper's 32 frequencies,
         /// default windows, all cores) in a temporary folder: the sweep's speed target.
-        #[arg(long, conflicts_with_all = ["particles", "sim_time", "warmup_steps", "walls"])]
+        #[arg(long, conflicts_with_all = ["particles", "sim_time", "warmup_steps", "walls", "kernel", "smoothing_ratio", "diffusion"])]
         sweep: bool,
     },
     /// One benchmark configuration in this process (used by `bench` to measure peak memory).
@@ -206,6 +223,15 @@ enum Command {
         /// The wall model; the case's own when omitted.
         #[arg(long)]
         walls: Option<WallKind>,
+        /// The kernel; the case's own when omitted.
+        #[arg(long)]
+        kernel: Option<slosh::sph::kernel::KernelShape>,
+        /// h/dp; the kernel's default (or the case's) when omitted.
+        #[arg(long, allow_negative_numbers = true)]
+        smoothing_ratio: Option<Real>,
+        /// δ of the density diffusion; the case's own when omitted.
+        #[arg(long, allow_negative_numbers = true)]
+        diffusion: Option<Real>,
         /// The case to scale (e.g. with `sph.density_diffusion` set, to time a model option);
         /// the paper's case when omitted.
         #[arg(long)]
@@ -228,13 +254,16 @@ enum Command {
         /// Wall model of every case (`sph.walls`); each case's own (the paper's) when omitted.
         #[arg(long)]
         walls: Option<WallKind>,
-        /// Kernel of every case (`sph.kernel`, at its default h/dp); each case's own when
+        /// Kernel of every case (`sph.kernel`, at its default h/dp unless `--smoothing-ratio`); each case's own when
         /// omitted.
         #[arg(long)]
         kernel: Option<slosh::sph::kernel::KernelShape>,
+        /// h/dp of every case (`sph.smoothing_ratio`); the kernel's default when omitted.
+        #[arg(long, allow_negative_numbers = true)]
+        smoothing_ratio: Option<Real>,
         /// δ of the density diffusion in every case (`sph.density_diffusion`; 0.1 is Molteni &
         /// Colagrossi's); each case's own (none) when omitted.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         diffusion: Option<Real>,
         /// Output folder.
         #[arg(long, default_value = "slosh-validation")]
@@ -452,11 +481,14 @@ fn dispatch(cli: Cli) -> Result<()> {
             sim_time,
             warmup_steps,
             walls,
+            kernel,
+            smoothing_ratio,
+            diffusion,
             csv,
             sweep: false,
         } => bench(
+            &bench_models(&walls, &kernel, smoothing_ratio, &diffusion),
             &particles,
-            &walls,
             if cli.threads.is_empty() {
                 &[1, 2]
             } else {
@@ -471,11 +503,19 @@ fn dispatch(cli: Cli) -> Result<()> {
             sim_time,
             warmup_steps,
             walls,
+            kernel,
+            smoothing_ratio,
+            diffusion,
             case,
         } => {
             let base = load_case(case.as_deref())?;
-            let walls = walls.unwrap_or(base.sph.walls);
-            let case = slosh::bench::case_for(&base, particles, sim_time, walls);
+            let model = slosh::case::ModelOverride {
+                walls,
+                kernel,
+                smoothing_ratio,
+                density_diffusion: diffusion,
+            };
+            let case = slosh::bench::case_for(&base, particles, sim_time, &model);
             slosh::bench::validate(&case)?;
             let row = slosh::bench::bench_one(&case, warmup_steps)?;
             say!("{}", row.to_csv());
@@ -487,6 +527,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             refine,
             walls,
             kernel,
+            smoothing_ratio,
             diffusion,
             out,
         } => validate(
@@ -496,6 +537,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             &slosh::validate::ModelOverride {
                 walls,
                 kernel,
+                smoothing_ratio,
                 density_diffusion: diffusion,
             },
             &out,
@@ -1294,11 +1336,35 @@ fn report(dir: &Path, reference: Option<&Path>, compare: Option<&Path>) -> Resul
     Ok(())
 }
 
+/// Every combination of the benchmark's wall models, kernels and δ, with h/dp `ratio` (each
+/// kernel's default when None), walls varying slowest.
+fn bench_models(
+    walls: &[WallKind],
+    kernels: &[slosh::sph::kernel::KernelShape],
+    ratio: Option<Real>,
+    deltas: &[Real],
+) -> Vec<slosh::case::ModelOverride> {
+    let mut models = Vec::new();
+    for &w in walls {
+        for &k in kernels {
+            for &d in deltas {
+                models.push(slosh::case::ModelOverride {
+                    walls: Some(w),
+                    kernel: Some(k),
+                    smoothing_ratio: ratio,
+                    density_diffusion: Some(d),
+                });
+            }
+        }
+    }
+    models
+}
+
 /// Runs each configuration in a child process (so that peak memory is its own) and prints the
 /// table.
 fn bench(
+    models: &[slosh::case::ModelOverride],
     particles: &[usize],
-    walls: &[WallKind],
     threads: &[usize],
     sim_time: Real,
     warmup_steps: u64,
@@ -1311,14 +1377,14 @@ fn bench(
         bail!("--particles must be at least 100 each, got {bad}");
     }
     for &n in particles {
-        for &model in walls {
+        for model in models {
             slosh::bench::validate(&slosh::bench::case_for(&Case::paper(), n, sim_time, model))
-                .with_context(|| format!("--particles {n} --walls {}", model.name()))?;
+                .with_context(|| format!("--particles {n}{}", model.flags()))?;
         }
     }
     let exe = std::env::current_exe().context("locating the slosh binary")?;
     say!(
-        "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10} {:>9} {:>10} {:>10}",
+        "{:>8} {:>8} {:>7} {:>8} {:>10} {:>9} {:>12} {:>14} {:>10} {:>9} {:>10} {:>10} {:>13} {:>5} {:>5}",
         "fluid",
         "boundary",
         "threads",
@@ -1330,18 +1396,21 @@ fn bench(
         "peak MiB",
         "rebuilds",
         "neighbors",
-        "walls"
+        "walls",
+        "kernel",
+        "h/dp",
+        "δ"
     );
     let mut rows = vec![slosh::bench::BenchRow::CSV_HEADER.to_string()];
     for &n in particles {
-        for (&model, &t) in walls
+        for (model, &t) in models
             .iter()
             .flat_map(|m| threads.iter().map(move |t| (m, t)))
         {
             let (line, row) =
                 slosh::bench::time_in_child(&exe, n, t, sim_time, warmup_steps, model)?;
             say!(
-                "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10} {:>9} {:>10.1} {:>10}",
+                "{:>8} {:>8} {:>7} {:>8} {:>10.3e} {:>9.2} {:>12.2} {:>14.3e} {:>10} {:>9} {:>10.1} {:>10} {:>13} {:>5} {:>5}",
                 row.fluid_particles,
                 row.boundary_particles,
                 row.threads,
@@ -1356,6 +1425,9 @@ fn bench(
                 row.list_rebuilds,
                 row.neighbors_per_particle,
                 row.walls.name(),
+                row.kernel.name(),
+                row.smoothing_ratio,
+                row.density_diffusion,
             );
             rows.push(line);
         }

@@ -1,6 +1,7 @@
 //! The validation suite: the solver next to digitised experiments (the `validation/` folder,
 //! embedded at build time), each case's geometry and motion taken from its SOURCE.md.
 
+pub use crate::case::ModelOverride;
 use crate::case::{Case, GaugeSection, HarmonicSection, ProbeSection};
 use crate::motion::Dof;
 use crate::report::{draw_comparison, ReportError};
@@ -143,49 +144,8 @@ impl ValidationCase {
     /// The case with the model choices of `model` in place of its own, to set the models side
     /// by side.
     pub fn with_model(mut self, model: &ModelOverride) -> Self {
-        let sph = &mut self.case.sph;
-        if let Some(walls) = model.walls {
-            sph.walls = walls;
-        }
-        if let Some(kernel) = model.kernel {
-            // At the kernel's own default h/dp.
-            sph.kernel = kernel;
-            sph.smoothing_ratio = None;
-        }
-        if let Some(delta) = model.density_diffusion {
-            sph.density_diffusion = delta;
-        }
+        model.apply(&mut self.case.sph);
         self
-    }
-}
-
-/// Model choices laid over every case of the suite (`slosh validate --walls --kernel
-/// --diffusion`); None keeps each case's own (the paper's).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ModelOverride {
-    /// `sph.walls`.
-    pub walls: Option<crate::case::WallKind>,
-    /// `sph.kernel`, at its default h/dp.
-    pub kernel: Option<crate::sph::kernel::KernelShape>,
-    /// `sph.density_diffusion` (δ).
-    pub density_diffusion: Option<Real>,
-}
-
-impl ModelOverride {
-    /// The overrides as the command-line flags that set them (" --walls dummy …"), empty when
-    /// none.
-    pub fn flags(&self) -> String {
-        let mut flags = String::new();
-        if let Some(w) = self.walls {
-            flags += &format!(" --walls {}", w.name());
-        }
-        if let Some(k) = self.kernel {
-            flags += &format!(" --kernel {}", k.name());
-        }
-        if let Some(d) = self.density_diffusion {
-            flags += &format!(" --diffusion {d}");
-        }
-        flags
     }
 }
 

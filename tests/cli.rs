@@ -326,3 +326,48 @@ fn a_sway_run_is_analysed_against_its_sway() {
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--reference sway"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn bench_times_every_combination_of_kernel_and_diffusion_asked_for() {
+    let dir = scratch("bench-models");
+    let csv = dir.join("bench.csv");
+    let table = slosh_ok(&[
+        "bench",
+        "--particles",
+        "300",
+        "--threads",
+        "1",
+        "--sim-time",
+        "0.005",
+        "--walls",
+        "dummy",
+        "--kernel",
+        "wendland-c2",
+        "--smoothing-ratio",
+        "1.6",
+        "--diffusion",
+        "0,0.1",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(table.lines().count(), 3, "{table}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<_> = text
+        .lines()
+        .skip(1)
+        .map(|l| slosh::bench::BenchRow::from_csv(l).expect("a row"))
+        .collect();
+    assert_eq!(rows.len(), 2);
+    for (row, delta) in rows.iter().zip([0.0, 0.1]) {
+        assert_eq!(row.walls, slosh::case::WallKind::Dummy);
+        assert_eq!(row.kernel, slosh::sph::kernel::KernelShape::WendlandC2);
+        assert_eq!(row.smoothing_ratio, 1.6);
+        assert_eq!(row.density_diffusion, delta);
+    }
+    // A bad value is refused before anything runs, naming the field.
+    let out = slosh(&["bench", "--particles", "300", "--smoothing-ratio", "-1"]);
+    assert!(!out.status.success());
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(message.contains("smoothing_ratio"), "{message}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

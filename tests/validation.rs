@@ -155,6 +155,7 @@ fn every_case_is_valid_with_either_wall_model_and_kernel() {
                 let model = slosh::validate::ModelOverride {
                     walls: Some(walls),
                     kernel: Some(kernel),
+                    smoothing_ratio: None,
                     density_diffusion: Some(0.1),
                 };
                 case.clone()
