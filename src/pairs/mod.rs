@@ -4,7 +4,7 @@
 
 pub mod passes;
 
-use crate::sph::diffusion::{DiffusionTerm, NoDiffusion};
+use crate::sph::diffusion::{fill_volumes, DiffusionTerm, NoDiffusion, WithVolumes};
 use crate::sph::loads::Loads;
 use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, ParticleOrder, Queries};
 use crate::sph::particles::FluidParticles;
@@ -67,6 +67,8 @@ pub struct PairCache {
     pressure_term: Vec<Real>,
     /// Reused by the particles' reordering.
     scratch: Vec<Real>,
+    /// m/ρ of every particle for the density diffusion, refilled by each pass that uses it.
+    volumes: Vec<Real>,
     /// The particle shifts of the last shift pass (empty while shifting is off).
     shifts: Vec<Shift>,
     /// Loads of the last force pass.
@@ -92,6 +94,7 @@ impl PairCache {
             rates_scratch: Vec::with_capacity(particles),
             pressure_term: vec![0.0; particles],
             scratch: Vec::with_capacity(particles),
+            volumes: Vec::with_capacity(particles),
             shifts: Vec::new(),
             loads: Loads::default(),
             nearest_wall: Real::INFINITY,
@@ -205,7 +208,16 @@ impl PairCache {
         // Matched once per pass, so that the pair loop is compiled for each choice.
         match &physics.diffusion {
             None => self.geometry_pass_with(fluid, physics, walls, &NoDiffusion),
-            Some(diffusion) => self.geometry_pass_with(fluid, physics, walls, diffusion),
+            Some(term) => {
+                let mut volumes = std::mem::take(&mut self.volumes);
+                fill_volumes(fluid, &mut volumes);
+                let diffusion = WithVolumes {
+                    term,
+                    volumes: &volumes,
+                };
+                self.geometry_pass_with(fluid, physics, walls, &diffusion);
+                self.volumes = volumes;
+            }
         }
     }
 
@@ -257,7 +269,16 @@ impl PairCache {
         }
         match &physics.diffusion {
             None => self.continuity_pass_with(fluid, walls, &NoDiffusion),
-            Some(diffusion) => self.continuity_pass_with(fluid, walls, diffusion),
+            Some(term) => {
+                let mut volumes = std::mem::take(&mut self.volumes);
+                fill_volumes(fluid, &mut volumes);
+                let diffusion = WithVolumes {
+                    term,
+                    volumes: &volumes,
+                };
+                self.continuity_pass_with(fluid, walls, &diffusion);
+                self.volumes = volumes;
+            }
         }
         // The rates now mix these continuity rates with the last force pass's accelerations.
         self.state = CacheState::Gradients;
