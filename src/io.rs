@@ -420,6 +420,11 @@ pub struct RunSummary {
     /// Boundary particles.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub boundary_particles: Option<usize>,
+    /// Particle-steps of the motion in which a dummy wall's face pushed a fluid particle by
+    /// its short-range contact (a safety net against particles sinking into the wall band;
+    /// 0 when it never acted, and always 0 with repulsive walls).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_contact_particle_steps: Option<u64>,
     /// Wall-clock seconds of the whole run.
     pub wall_seconds: Real,
 }
@@ -455,6 +460,7 @@ impl RunSummary {
             mean_dt_s: Some(result.mean_dt),
             fluid_particles: Some(result.motion.fluid_particles),
             boundary_particles: Some(result.motion.boundary_particles),
+            face_contact_particle_steps: Some(result.motion.face_contact_particle_steps),
             wall_seconds,
         }
     }
@@ -483,6 +489,7 @@ impl RunSummary {
             mean_dt_s: None,
             fluid_particles: None,
             boundary_particles: None,
+            face_contact_particle_steps: None,
             wall_seconds,
         }
     }

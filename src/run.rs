@@ -182,6 +182,9 @@ pub struct Motion {
     pub list_rebuilds: u64,
     /// Fluid pairs in the neighbour list at the end (each pair counted from both sides).
     pub neighbor_pairs: usize,
+    /// Particle-steps of the motion in which a wall face pushed a fluid particle by its
+    /// short-range contact (`Loads::face_contacts`; the dummy walls' safety net).
+    pub face_contact_particle_steps: u64,
 }
 
 /// Runs `case.motion.periods` periods of the case's roll from a settled simulation (the
@@ -215,6 +218,7 @@ pub fn run_prescribed(
     let (settling_rebuilds, _) = simulation.neighbor_statistics();
     let settling_residual_speed = max_speed(&simulation);
     let (mut times, mut references, mut moments) = (Vec::new(), Vec::new(), Vec::new());
+    let mut face_contacts = 0;
     let start = simulation.settling_start();
     loop {
         let remaining = end - simulation.time();
@@ -232,6 +236,7 @@ pub fn run_prescribed(
         times.push(sample.time);
         references.push(sample.reference(reference));
         moments.push(sample.loads.moment);
+        face_contacts += u64::from(sample.loads.face_contacts);
         observer.step(&sample, &simulation)?;
         observer.progress(simulation.time(), start, end);
     }
@@ -252,6 +257,7 @@ pub fn run_prescribed(
     Ok(Motion {
         list_rebuilds: rebuilds - settling_rebuilds,
         neighbor_pairs,
+        face_contact_particle_steps: face_contacts,
         times,
         references,
         moments,

@@ -241,18 +241,18 @@ fn gravity_moment(sim: &Simulation, axis: [Real; 2]) -> Real {
         .sum()
 }
 
-#[test]
-fn the_liquid_angular_momentum_changes_by_the_moments_of_gravity_and_the_walls() {
-    // The paper's roll, 6° at ω = 2.65 rad/s (resonant, ω_1 = 2.653), at dp = 5 mm, ramped in
-    // over one period; the balance is checked over the second period, sloshing in full.
-    let mut case = common::coarse_case();
-    case.sph.walls = WallKind::Dummy;
+/// The angular-momentum balance of `case` over the second period of the paper's roll (6° at
+/// ω = 2.65 rad/s, ramped in over the first): the largest departure of dL/dt from the moments
+/// of gravity and the walls (N·m/m), the largest moment (N·m/m), and the particle-steps in which
+/// a wall face's contact pushed (`Loads::face_contacts`).
+fn angular_momentum_balance(case: &Case) -> (Real, Real, u64) {
     case.validate().unwrap();
-    let mut sim = Simulation::new(&case);
+    let mut sim = Simulation::new(case);
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
     let period = case.period();
     let axis = [0.0, 0.0];
     let (mut worst, mut largest_moment): (Real, Real) = (0.0, 0.0);
+    let mut contacts = 0;
     // (L^n, τ^n, Δt_n) of the last step.
     let mut previous: Option<(Real, Real, Real)> = None;
     while sim.time() < 2.0 * period {
@@ -260,6 +260,7 @@ fn the_liquid_angular_momentum_changes_by_the_moments_of_gravity_and_the_walls()
         let report = sim.step(1.0).expect("the rolled tank stays valid");
         // The walls' moment on the liquid is the opposite of the liquid's on the tank (eq. 12).
         let torque = gravity - report.loads.moment;
+        contacts += u64::from(report.loads.face_contacts);
         if let Some((last_momentum, last_torque, last_dt)) = previous {
             // The kick-drift-kick leap-frog changes L by Δt·½(τ^n + τ^{n+1}) exactly when the
             // pair forces are central (pairs of fluid particles cancel): the check is on the
@@ -274,9 +275,36 @@ fn the_liquid_angular_momentum_changes_by_the_moments_of_gravity_and_the_walls()
     }
     eprintln!(
         "angular momentum balance: largest departure {worst:.3e} N·m/m, moment amplitude \
-         {largest_moment:.3} N·m/m"
+         {largest_moment:.3} N·m/m, {contacts} face-contact particle-steps"
     );
+    (worst, largest_moment, contacts)
+}
+
+#[test]
+fn the_liquid_angular_momentum_changes_by_the_moments_of_gravity_and_the_walls() {
+    // The paper's roll at dp = 5 mm, sloshing in full over the second period.
+    let mut case = common::coarse_case();
+    case.sph.walls = WallKind::Dummy;
+    let (worst, largest_moment, _) = angular_momentum_balance(&case);
     // 1% of the moment amplitude: the issue's bound.
+    assert!(
+        worst < 0.01 * largest_moment,
+        "dL/dt departs from the moments by {worst:.3e} N·m/m (amplitude {largest_moment:.3})"
+    );
+}
+
+#[test]
+fn with_wendland_the_faces_hold_the_resonant_roll_and_their_contact_is_in_the_balance() {
+    // Wendland C2 at h = 2 dp, dp = 5 mm: before the faces' contact push existed a particle
+    // sank through the bottom into the band at t = 2.42 s of this roll and the run stopped.
+    // With it the roll runs, the push acts (so the balance below covers its reaction), and the
+    // balance closes to the issue's 1%.
+    let case = dummy_wendland(0.005);
+    let (worst, largest_moment, contacts) = angular_momentum_balance(&case);
+    assert!(
+        contacts > 0,
+        "the contact never acted: this test checks nothing of it"
+    );
     assert!(
         worst < 0.01 * largest_moment,
         "dL/dt departs from the moments by {worst:.3e} N·m/m (amplitude {largest_moment:.3})"

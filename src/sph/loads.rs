@@ -14,6 +14,8 @@ pub struct BoundaryReaction {
     pub force_y: Real,
     /// Σ_a (r_a × F_ia)·e_z (N·m/m).
     pub moment: Real,
+    /// Wall faces pushing the particle by their short-range contact (dummy walls only).
+    pub face_contacts: u32,
 }
 
 /// Loads of the liquid on the tank, per unit width.
@@ -26,6 +28,9 @@ pub struct Loads {
     pub force_x: Real,
     /// Force of the liquid on the tank, y (N/m).
     pub force_y: Real,
+    /// Fluid particles a wall face pushed by its short-range contact in this force evaluation
+    /// (the dummy walls' safety net; 0 for the repulsive walls): how often it acted.
+    pub face_contacts: u32,
 }
 
 impl Loads {
@@ -39,12 +44,14 @@ impl Loads {
             sum.force_x += r.force_x;
             sum.force_y += r.force_y;
             sum.moment += r.moment;
+            sum.face_contacts += r.face_contacts.min(1);
         }
         let moment_about_axis = sum.moment - (axis[0] * sum.force_y - axis[1] * sum.force_x);
         Loads {
             moment: -moment_about_axis,
             force_x: -sum.force_x,
             force_y: -sum.force_y,
+            face_contacts: sum.face_contacts,
         }
     }
 }
@@ -61,6 +68,7 @@ mod tests {
             force_x: 0.0,
             force_y: -1.0,
             moment: -0.3,
+            face_contacts: 0,
         };
         let loads = Loads::total([reaction], [0.1, 0.05]);
         // The liquid pushes the tank up by 1 N/m at 0.2 m right of the axis: +0.2 N·m/m.

@@ -135,6 +135,10 @@ pub struct DummyWalls {
     open_top: bool,
     /// Fluid particle spacing dp (m): a probe point within dp/2 of a wall reads the wall.
     particle_spacing: Real,
+    /// The tank's rotation at the current placement (sin and cos precomputed).
+    rotation: crate::motion::Rotation,
+    /// The short-range push of the drawn wall faces (see `FaceContact`).
+    contact: FaceContact,
 }
 
 impl DummyWalls {
@@ -171,6 +175,12 @@ impl DummyWalls {
             tank: setup.tank,
             open_top: setup.open_top,
             particle_spacing: setup.particle_spacing,
+            rotation: Pose::UPRIGHT.rotation(),
+            contact: FaceContact::new(
+                setup.particle_spacing,
+                setup.smoothing_length,
+                setup.sound_speed,
+            ),
             particles,
         }
     }
@@ -223,6 +233,57 @@ fn extrapolated_pressure(sums: [Real; 4], acceleration: [Real; 2]) -> Real {
     let [weight, pressure, rho_rx, rho_ry] = sums;
     let [ax, ay] = acceleration;
     ((pressure + (-ax) * rho_rx + (-GRAVITY - ay) * rho_ry) / weight).max(0.0)
+}
+
+/// A short-range push of the drawn wall faces on a fluid particle that comes within s_c = dp/4
+/// of one (a departure from Adami et al. 2012, ours): a(s) = a_0 (1 − s/s_c)² along the face's
+/// inward normal for 0 ≤ s < s_c, a_0 beyond the face, none farther than s_c.
+///
+/// Why: the extrapolated wall pressure balances the liquid's pressure gradient, so the dummy
+/// particles hold a liquid out only through the compression a particle gains as it closes on
+/// them (eq. 4). In a thin fast film along the bottom (a dam-break front, or the paper's tank
+/// at 6° with Wendland C2 at h = 1.6 dp or 2 dp) that compression is tiny or diffused away (δ-SPH
+/// spreads a particle's density over dp in about dp²/(δ h c_s) ≈ 1 ms), and a particle sinks
+/// slowly (about 1 cm/s) through the face into the band. A liquid at rest sits at dp/2 from
+/// the face, so the push never acts on it or on any flow that keeps its lattice.
+///
+/// a_0 = κ c_s²/s_c with κ = ½ (s_c/h)²: the push's stiffness |da/ds| ≤ 2a_0/s_c = c_s²/h² gives
+/// an oscillation frequency ω ≤ c_s/h, so ω Δt ≤ 1 at the acoustic step Δt_2 ≤ h/c_s, inside
+/// the leap-frog's stability limit of 2: it never limits the step. It stops a particle whose
+/// approach speed v_n has ½ v_n² < ∫ a ds = a_0 s_c/3, v_n < c_s (s_c/h)/√3 (2.3 m/s at c_s =
+/// 25 m/s and h = 1.6 dp); the liquid's own pressure stops faster impacts. Its reaction is part
+/// of the wall load and the moment, so the balances stay closed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FaceContact {
+    /// s_c (m).
+    range: Real,
+    /// a_0 (m/s²).
+    acceleration_at_face: Real,
+}
+
+impl FaceContact {
+    /// s_c as a fraction of dp.
+    const RANGE_IN_SPACINGS: Real = 0.25;
+
+    /// The push for spacing dp = `particle_spacing`, smoothing length h and sound speed c_s.
+    fn new(particle_spacing: Real, smoothing_length: Real, sound_speed: Real) -> Self {
+        let range = Self::RANGE_IN_SPACINGS * particle_spacing;
+        let kappa = 0.5 * (range / smoothing_length).powi(2);
+        Self {
+            range,
+            acceleration_at_face: kappa * sound_speed * sound_speed / range,
+        }
+    }
+
+    /// a(s) (m/s²) at the signed distance s = `distance` from the face (positive inside).
+    #[inline]
+    fn acceleration(&self, distance: Real) -> Real {
+        if distance >= self.range {
+            return 0.0;
+        }
+        let depth = 1.0 - distance.max(0.0) / self.range;
+        self.acceleration_at_face * depth * depth
+    }
 }
 
 /// What a wall pair needs of its fluid particle.
@@ -312,6 +373,7 @@ impl WallModel for DummyWalls {
     fn place(&mut self, tank: &TankInstant<'_>) {
         let pose = tank.pose;
         self.pose = pose;
+        self.rotation = pose.rotation();
         self.particles.place(&pose);
         let (axis_acceleration, angular_acceleration) = tank.motion.acceleration(tank.time);
         self.motion = RigidMotion {
@@ -455,6 +517,40 @@ impl WallModel for DummyWalls {
             reaction.force_y += fy;
             reaction.moment += b.x[a] * fy - b.y[a] * fx;
             nearest_wall = nearest_wall.min((dx * dx + dy * dy).sqrt());
+        }
+        // The faces' contact push, for a particle within s_c of a face (`FaceContact`); a
+        // particle with no wall pair is far from every face.
+        if nearest_wall.is_finite() {
+            let (xi, yi) = (f.x[i], f.y[i]);
+            let [x, y] = self.rotation.to_tank([xi, yi]);
+            let t = &self.tank;
+            let (left, right) = (-0.5 * t.breadth, 0.5 * t.breadth);
+            let (bottom, top) = (t.bottom_above_axis, t.bottom_above_axis + t.height);
+            let top_distance = if self.open_top {
+                Real::INFINITY
+            } else {
+                top - y
+            };
+            for (distance, normal) in [
+                (x - left, [1.0, 0.0]),
+                (right - x, [-1.0, 0.0]),
+                (y - bottom, [0.0, 1.0]),
+                (top_distance, [0.0, -1.0]),
+            ] {
+                let magnitude = self.contact.acceleration(distance);
+                if magnitude == 0.0 {
+                    continue;
+                }
+                let [nx, ny] = self.rotation.rotate(normal);
+                ax += magnitude * nx;
+                ay += magnitude * ny;
+                // Its reaction on the tank acts along the same line, through the particle.
+                let (fx, fy) = (m_i * magnitude * nx, m_i * magnitude * ny);
+                reaction.force_x += fx;
+                reaction.force_y += fy;
+                reaction.moment += xi * fy - yi * fx;
+                reaction.face_contacts += 1;
+            }
         }
         out.ax = ax;
         out.ay = ay;
