@@ -48,9 +48,12 @@
 //! that only pushes cures those impacts, but it cost the small-amplitude moment its accuracy
 //! at the paper's resolution (0.5° at 2.0 rad/s, Wendland C2, 2.8 mm: 0.914 of linear theory
 //! with the pair's pressure term floored, 0.891 with the fluid's term floored, 0.971 without;
-//! docs/fidelity.md), so it is not used.
+//! docs/fidelity.md), so it is not used. Instead the drawn faces push a particle that comes
+//! within dp/4 of one (`FaceContact`, ours), which a liquid at rest, sitting dp/2 off the
+//! faces, never feels.
 //!
-//! Every wall term is a pair force along r_iw, so the load on the tank is exactly the reaction
+//! Every wall pair term is a force along r_iw (the faces' push acts along a face normal, through
+//! the particle), so the load on the tank is exactly the reaction
 //! of what the walls do to the liquid (action equals reaction): the force of wall particle a on
 //! fluid particle i is F_ia = −m_i m_a (p_i/ρ_i² + p_a/ρ_a² + Π_ia) ∇_i W_ia, and the moment about
 //! the roll axis, M = −Σ (r_a − axis) × F_ia (eq. 12 of the Delorme paper), is the same whether
