@@ -32,7 +32,7 @@ impl CellList {
         self.cell_size
     }
 
-    /// Bins the points (x[k], y[k]). Buffers are reused: no allocation once sizes are stable.
+    /// Bins the points (`x[k]`, `y[k]`). Buffers are reused: no allocation once sizes are stable.
     pub fn build(&mut self, x: &[Real], y: &[Real]) {
         let n = x.len();
         let (mut x_min, mut y_min) = (Real::INFINITY, Real::INFINITY);
@@ -209,7 +209,7 @@ pub struct NeighborList {
 }
 
 impl NeighborList {
-    /// Rebuilds the list of, for every query point (qx[i], qy[i]), the points of `cells` (built
+    /// Rebuilds the list of, for every query point (`qx[i]`, `qy[i]`), the points of `cells` (built
     /// on `px`, `py`) closer than `radius`; with `Queries::SamePoints` each point's list skips
     /// the point itself.
     /// Blocks of query points are searched in parallel, then joined in order: the result does
@@ -308,7 +308,7 @@ pub struct BuildPositions {
 }
 
 impl BuildPositions {
-    /// Records the points (x[k], y[k]), reusing the buffers.
+    /// Records the points (`x[k]`, `y[k]`), reusing the buffers.
     pub fn record(&mut self, x: &[Real], y: &[Real]) {
         self.x.clear();
         self.x.extend_from_slice(x);
