@@ -97,7 +97,7 @@ fn at_half_a_degree_below_resonance_dummy_walls_with_wendland_follow_linear_theo
 }
 
 #[test]
-#[ignore = "fails at dp = 5 mm: the 6° run stops at t = 17.2 s, a particle dp/2 into the wall band at the bottom-left corner, which the roll uncovers (ParticleLeftTank); with wall pairs that only push it finishes, but at 1.054 of the quasi-static moment at 6° (bound 1%) and 0.957 at 0.5° (bound 2%), lags 1.8°; ~1 min"]
+#[ignore = "fails at dp = 5 mm: 0.966 of the quasi-static moment at 6° (bound 1%, lag 1.1°) and 0.957 at 0.5° (bound 2%, lag 1.8°); before the faces' contact push the 6° run stopped at t = 17.2 s, a particle dp/2 into the band at the bottom-left corner; ~7 min"]
 fn at_a_tenth_of_omega_1_dummy_walls_with_wendland_give_the_quasi_static_moment() {
     let mut case = common::coarse_case();
     case.sph.walls = WallKind::Dummy;
