@@ -23,6 +23,8 @@ models=(
     "dummy, δ = 0.1|--walls dummy --diffusion 0.1"
     "dummy, Wendland C2|--walls dummy --kernel wendland-c2"
     "dummy, Wendland C2, δ = 0.1|--walls dummy --kernel wendland-c2 --diffusion 0.1"
+    "dummy, Wendland C2 at h = 1.6 dp|--walls dummy --kernel wendland-c2 --smoothing-ratio 1.6"
+    "dummy, Wendland C2 at h = 1.6 dp, δ = 0.1|--walls dummy --kernel wendland-c2 --smoothing-ratio 1.6 --diffusion 0.1"
 )
 columns=()
 for entry in "${models[@]}"; do
