@@ -333,3 +333,18 @@ fn with_the_wendland_kernel_the_half_degree_heel_is_the_static_moment() {
         "{moment} N·m/m against the exact {expected}"
     );
 }
+
+#[test]
+fn with_the_recommended_model_the_half_degree_heel_is_the_static_moment() {
+    // The model recommended for small-angle design (cases/paper_dummy_wendland.toml): Wendland
+    // C2 at h = 1.6 dp with δ = 0.1, at dp = 2.5 mm as the test above; the 2% at 0.5°.
+    let mut case = dummy_wendland(0.0025);
+    case.sph.smoothing_ratio = Some(1.6);
+    case.sph.density_diffusion = 0.1;
+    let (moment, expected) = common::heeled_moment_of(case, 0.5);
+    eprintln!("0.5° heel: {moment} N·m/m against the exact {expected}");
+    assert!(
+        (moment / expected - 1.0).abs() < 0.02,
+        "{moment} N·m/m against the exact {expected}"
+    );
+}
