@@ -4,7 +4,9 @@
 
 pub mod passes;
 
-use crate::sph::diffusion::{fill_volumes, DiffusionTerm, NoDiffusion, WithVolumes};
+use crate::sph::diffusion::{
+    fill_volumes, DensityDiffusion, DiffusionTerm, NoDiffusion, WithVolumes,
+};
 use crate::sph::loads::Loads;
 use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, ParticleOrder, Queries};
 use crate::sph::particles::FluidParticles;
@@ -208,17 +210,30 @@ impl PairCache {
         // Matched once per pass, so that the pair loop is compiled for each choice.
         match &physics.diffusion {
             None => self.geometry_pass_with(fluid, physics, walls, &NoDiffusion),
-            Some(term) => {
-                let mut volumes = std::mem::take(&mut self.volumes);
-                fill_volumes(fluid, &mut volumes);
-                let diffusion = WithVolumes {
-                    term,
-                    volumes: &volumes,
-                };
-                self.geometry_pass_with(fluid, physics, walls, &diffusion);
-                self.volumes = volumes;
-            }
+            Some(term) => self.with_volumes(fluid, term, |cache, diffusion| {
+                cache.geometry_pass_with(fluid, physics, walls, diffusion)
+            }),
         }
+    }
+
+    /// Runs `pass` with the density diffusion `term` and the particles' volumes m/ρ at their
+    /// current densities, filled once into the cache's buffer.
+    fn with_volumes(
+        &mut self,
+        fluid: &FluidParticles,
+        term: &DensityDiffusion,
+        pass: impl FnOnce(&mut Self, &WithVolumes<'_>),
+    ) {
+        let mut volumes = std::mem::take(&mut self.volumes);
+        fill_volumes(fluid, &mut volumes);
+        pass(
+            self,
+            &WithVolumes {
+                term,
+                volumes: &volumes,
+            },
+        );
+        self.volumes = volumes;
     }
 
     fn geometry_pass_with<W: WallModel, D: DiffusionTerm>(
@@ -269,16 +284,9 @@ impl PairCache {
         }
         match &physics.diffusion {
             None => self.continuity_pass_with(fluid, walls, &NoDiffusion),
-            Some(term) => {
-                let mut volumes = std::mem::take(&mut self.volumes);
-                fill_volumes(fluid, &mut volumes);
-                let diffusion = WithVolumes {
-                    term,
-                    volumes: &volumes,
-                };
-                self.continuity_pass_with(fluid, walls, &diffusion);
-                self.volumes = volumes;
-            }
+            Some(term) => self.with_volumes(fluid, term, |cache, diffusion| {
+                cache.continuity_pass_with(fluid, walls, diffusion)
+            }),
         }
         // The rates now mix these continuity rates with the last force pass's accelerations.
         self.state = CacheState::Gradients;

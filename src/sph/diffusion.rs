@@ -143,6 +143,20 @@ impl DensityDiffusion {
         }
     }
 
+    /// The pair term (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j for y_i − y_j = `dy` (m) and V_j =
+    /// `volume_j` (m²).
+    #[inline(always)]
+    fn pair_term(
+        &self,
+        density_i: Real,
+        density_j: Real,
+        dy: Real,
+        gradient: Real,
+        volume_j: Real,
+    ) -> Real {
+        (density_i - density_j + self.hydrostatic_difference(dy)) * gradient * volume_j
+    }
+
     /// Whether the hydrostatic correction is on.
     pub fn corrects_hydrostatics(&self) -> bool {
         self.hydrostatic_linear != 0.0
@@ -174,9 +188,13 @@ impl DiffusionTerm for DensityDiffusion {
         gradient: Real,
     ) -> Real {
         let density_j = fluid.density[j];
-        (density_i - density_j + self.hydrostatic_difference(dy))
-            * gradient
-            * (fluid.mass[j] / density_j)
+        self.pair_term(
+            density_i,
+            density_j,
+            dy,
+            gradient,
+            fluid.mass[j] / density_j,
+        )
     }
 
     /// D_i = 2 δ h c_s Σ_j (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
@@ -225,9 +243,8 @@ impl DiffusionTerm for WithVolumes<'_> {
         dy: Real,
         gradient: Real,
     ) -> Real {
-        (density_i - fluid.density[j] + self.term.hydrostatic_difference(dy))
-            * gradient
-            * self.volumes[j]
+        self.term
+            .pair_term(density_i, fluid.density[j], dy, gradient, self.volumes[j])
     }
 
     #[inline(always)]
