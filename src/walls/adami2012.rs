@@ -569,7 +569,8 @@ impl WallModel for DummyWalls {
 
     /// The reactions of the pair forces of eq. (5) on each wall particle (those eq. 12 sums),
     /// with the fluid's own velocities in the viscosity and the wall pressures and (no slip) wall
-    /// velocities ṽ_w of the last force pass, as `add_forces` used them.
+    /// velocities ṽ_w of the last force pass, as `add_forces` used them. The faces' contact
+    /// push (`FaceContact`) acts on no wall particle and is left out; the loads include it.
     fn forces_on_wall_particles(&self, fluid: &FluidParticles) -> Vec<[Real; 2]> {
         let mut forces = vec![[0.0; 2]; self.particles.len()];
         if !self.pairs.is_built() {
