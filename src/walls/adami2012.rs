@@ -534,9 +534,15 @@ impl WallModel for DummyWalls {
             } else {
                 top - y
             };
+            // Above an open tank's walls there is no side face to push.
+            let (left_distance, right_distance) = if self.open_top && y > top {
+                (Real::INFINITY, Real::INFINITY)
+            } else {
+                (x - left, right - x)
+            };
             for (distance, normal) in [
-                (x - left, [1.0, 0.0]),
-                (right - x, [-1.0, 0.0]),
+                (left_distance, [1.0, 0.0]),
+                (right_distance, [-1.0, 0.0]),
                 (y - bottom, [0.0, 1.0]),
                 (top_distance, [0.0, -1.0]),
             ] {
