@@ -193,7 +193,7 @@ pub fn particle_forces<W: WallModel>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sph::diffusion::{DensityDiffusion, NoDiffusion};
+    use crate::sph::diffusion::{fill_volumes, DensityDiffusion, NoDiffusion, WithVolumes};
     use crate::sph::eos::Tait;
     use crate::sph::kernel::{Kernel, KernelShape};
     use crate::sph::shifting::{ParticleShifting, Shift};
@@ -265,6 +265,24 @@ mod tests {
             .collect()
     }
 
+    /// `rates` with the δ-SPH term `term` as the pair passes add it, with the volumes m/ρ.
+    fn rates_with(
+        fluid: &FluidParticles,
+        kernel: &GradientTable,
+        term: &DensityDiffusion,
+    ) -> Vec<Real> {
+        let mut volumes = Vec::new();
+        fill_volumes(fluid, &mut volumes);
+        rates(
+            fluid,
+            kernel,
+            &WithVolumes {
+                term,
+                volumes: &volumes,
+            },
+        )
+    }
+
     fn diffusion(corrected: bool, kernel: &Kernel) -> DensityDiffusion {
         DensityDiffusion::new(
             0.1,
@@ -291,7 +309,7 @@ mod tests {
             let kernel = kernel(shape);
             let table = GradientTable::new(&kernel);
             for corrected in [false, true] {
-                let rates = rates(&fluid, &table, &diffusion(corrected, &kernel));
+                let rates = rates_with(&fluid, &table, &diffusion(corrected, &kernel));
                 let volume = |a: usize| fluid.mass[a] / fluid.density[a];
                 let total: Real = (0..fluid.len()).map(|a| volume(a) * rates[a]).sum();
                 let scale: Real = (0..fluid.len()).map(|a| (volume(a) * rates[a]).abs()).sum();
@@ -314,7 +332,7 @@ mod tests {
         let kernel = kernel(KernelShape::CubicSpline);
         let table = GradientTable::new(&kernel);
         // Uniform density, no correction: every pair term is (ρ_a − ρ_b)·… = 0 exactly.
-        let uniform = rates(&fluid, &table, &diffusion(false, &kernel));
+        let uniform = rates_with(&fluid, &table, &diffusion(false, &kernel));
         assert!(uniform.iter().all(|&d| d == 0.0), "{uniform:?}");
         // Hydrostatic densities, the inverse of eq. (8) of ρ0 g (depth below y = dp/2, above
         // every jittered particle of the top row).
@@ -323,8 +341,8 @@ mod tests {
             let depth = 0.5 * SPACING - fluid.y[k];
             fluid.density[k] = eos.density(REFERENCE_DENSITY * crate::GRAVITY * depth);
         }
-        let plain = rates(&fluid, &table, &diffusion(false, &kernel));
-        let corrected = rates(&fluid, &table, &diffusion(true, &kernel));
+        let plain = rates_with(&fluid, &table, &diffusion(false, &kernel));
+        let corrected = rates_with(&fluid, &table, &diffusion(true, &kernel));
         let largest = |d: &[Real]| d.iter().fold(0.0, |m: Real, v| m.max(v.abs()));
         let (plain_max, corrected_max) = (largest(&plain), largest(&corrected));
         eprintln!("hydrostatic column: largest |D| {plain_max:e} without the correction, {corrected_max:e} with it");
@@ -349,7 +367,7 @@ mod tests {
             // Without gravity's correction the bump's own rate is 2 δ h c_s Δρ Σ_b (dW/dr)/r V_b,
             // from the kernel itself (not the table).
             let term = diffusion(false, &kernel);
-            let rates = rates(&fluid, &table, &term);
+            let rates = rates_with(&fluid, &table, &term);
             let expected: Real = 2.0
                 * term.delta
                 * kernel.smoothing_length()

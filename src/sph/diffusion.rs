@@ -143,20 +143,6 @@ impl DensityDiffusion {
         }
     }
 
-    /// The pair term (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j for y_i − y_j = `dy` (m) and V_j =
-    /// `volume_j` (m²).
-    #[inline(always)]
-    fn pair_term(
-        &self,
-        density_i: Real,
-        density_j: Real,
-        dy: Real,
-        gradient: Real,
-        volume_j: Real,
-    ) -> Real {
-        (density_i - density_j + self.hydrostatic_difference(dy)) * gradient * volume_j
-    }
-
     /// Whether the hydrostatic correction is on.
     pub fn corrects_hydrostatics(&self) -> bool {
         self.hydrostatic_linear != 0.0
@@ -171,42 +157,8 @@ impl DensityDiffusion {
     }
 }
 
-impl DiffusionTerm for DensityDiffusion {
-    #[inline(always)]
-    fn particle_density(&self, fluid: &FluidParticles, i: usize) -> Real {
-        fluid.density[i]
-    }
-
-    /// (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j, V_j = m_j/ρ_j.
-    #[inline(always)]
-    fn pair(
-        &self,
-        fluid: &FluidParticles,
-        density_i: Real,
-        j: usize,
-        dy: Real,
-        gradient: Real,
-    ) -> Real {
-        let density_j = fluid.density[j];
-        self.pair_term(
-            density_i,
-            density_j,
-            dy,
-            gradient,
-            fluid.mass[j] / density_j,
-        )
-    }
-
-    /// D_i = 2 δ h c_s Σ_j (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
-    #[inline(always)]
-    fn add(&self, sum: Real, density_rate: &mut Real) {
-        *density_rate += self.scale * sum;
-    }
-}
-
-/// The δ-SPH term with each particle's volume V_j = m_j/ρ_j computed once per pass
-/// (`fill_volumes`) instead of once per pair: the same sums, bit for bit, without a division in
-/// the pair loop.
+/// The δ-SPH term as the pair passes add it, with each particle's volume V_j = m_j/ρ_j computed
+/// once per pass (`fill_volumes`) instead of once per pair: no division in the pair loop.
 #[derive(Debug, Clone, Copy)]
 pub struct WithVolumes<'a> {
     /// The term.
@@ -243,13 +195,15 @@ impl DiffusionTerm for WithVolumes<'_> {
         dy: Real,
         gradient: Real,
     ) -> Real {
-        self.term
-            .pair_term(density_i, fluid.density[j], dy, gradient, self.volumes[j])
+        (density_i - fluid.density[j] + self.term.hydrostatic_difference(dy))
+            * gradient
+            * self.volumes[j]
     }
 
+    /// D_i = 2 δ h c_s Σ_j (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
     #[inline(always)]
     fn add(&self, sum: Real, density_rate: &mut Real) {
-        self.term.add(sum, density_rate);
+        *density_rate += self.term.scale * sum;
     }
 }
 
@@ -285,33 +239,5 @@ mod tests {
         let plain = DensityDiffusion::new(0.1, 0.0065, c, rho0, false);
         assert_eq!(plain.hydrostatic_difference(z), 0.0);
         assert!(!plain.corrects_hydrostatics() && diffusion.corrects_hydrostatics());
-    }
-
-    #[test]
-    fn the_volumes_of_a_pass_give_the_pair_terms_bit_for_bit() {
-        let diffusion = DensityDiffusion::new(0.1, 0.0065, 25.0, 1000.0, true);
-        let mut fluid = FluidParticles::default();
-        for k in 0..5 {
-            let k = k as Real;
-            fluid.push(
-                [0.001 * k, 0.0007 * k * k],
-                1000.0 + 0.37 * k,
-                0.0,
-                0.0071 + 1e-5 * k,
-            );
-        }
-        let mut volumes = Vec::new();
-        fill_volumes(&fluid, &mut volumes);
-        let cached = WithVolumes {
-            term: &diffusion,
-            volumes: &volumes,
-        };
-        for j in 0..fluid.len() {
-            let (direct, from_volumes) = (
-                diffusion.pair(&fluid, 1000.3, j, 0.002, -41.0),
-                cached.pair(&fluid, 1000.3, j, 0.002, -41.0),
-            );
-            assert_eq!(direct.to_bits(), from_volumes.to_bits(), "pair {j}");
-        }
     }
 }

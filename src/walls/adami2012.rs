@@ -125,8 +125,6 @@ pub struct DummyWalls {
     /// Scratch sums of eqs. (27) and (22): Σ W, Σ p W, Σ ρ r_wf W (x, y), Σ v W (x, y).
     sums: Vec<[Real; 6]>,
     motion: RigidMotion,
-    /// The tank's pose at the current placement.
-    pose: Pose,
     /// Mass of a wall particle, ρ0 times its lattice cell (kg/m).
     mass: Real,
     kernel: Kernel,
@@ -169,7 +167,6 @@ impl DummyWalls {
             no_slip_vy: vec![0.0; n],
             sums: vec![[0.0; 6]; n],
             motion: RigidMotion::default(),
-            pose: Pose::UPRIGHT,
             mass: eos.reference_density * cell,
             kernel: physics.kernel,
             gradients: physics.gradients.clone(),
@@ -375,7 +372,6 @@ impl WallModel for DummyWalls {
     /// v_w = v_axis + θ̇ e_z × (r_w − axis), and the motion's accelerations for eq. (27).
     fn place(&mut self, tank: &TankInstant<'_>) {
         let pose = tank.pose;
-        self.pose = pose;
         self.rotation = pose.rotation();
         self.particles.place(&pose);
         let (axis_acceleration, angular_acceleration) = tank.motion.acceleration(tank.time);
@@ -525,27 +521,8 @@ impl WallModel for DummyWalls {
         // particle with no wall pair is far from every face.
         if nearest_wall.is_finite() {
             let (xi, yi) = (f.x[i], f.y[i]);
-            let [x, y] = self.rotation.to_tank([xi, yi]);
-            let t = &self.tank;
-            let (left, right) = (-0.5 * t.breadth, 0.5 * t.breadth);
-            let (bottom, top) = (t.bottom_above_axis, t.bottom_above_axis + t.height);
-            let top_distance = if self.open_top {
-                Real::INFINITY
-            } else {
-                top - y
-            };
-            // Above an open tank's walls there is no side face to push.
-            let (left_distance, right_distance) = if self.open_top && y > top {
-                (Real::INFINITY, Real::INFINITY)
-            } else {
-                (x - left, right - x)
-            };
-            for (distance, normal) in [
-                (left_distance, [1.0, 0.0]),
-                (right_distance, [-1.0, 0.0]),
-                (y - bottom, [0.0, 1.0]),
-                (top_distance, [0.0, -1.0]),
-            ] {
+            let tank_point = self.rotation.to_tank([xi, yi]);
+            for (distance, normal, _) in super::wall_faces(&self.tank, self.open_top, tank_point) {
                 let magnitude = self.contact.acceleration(distance);
                 if magnitude == 0.0 {
                     continue;
@@ -618,7 +595,7 @@ impl WallModel for DummyWalls {
         if nearest.abs() > 0.5 * self.particle_spacing || !self.pairs.is_built() {
             return None;
         }
-        let point = self.pose.to_earth(tank_point);
+        let point = self.rotation.to_earth(tank_point);
         let support = kernel.support_radius();
         let (mut weight, mut pressure, mut rho_rx, mut rho_ry) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..fluid.len() {

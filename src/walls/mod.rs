@@ -29,19 +29,35 @@ use repulsive::RepulsiveWalls;
 /// distance (positive inside), its inward normal and the point's coordinate along it. The top
 /// wall counts only when the tank is closed.
 pub fn nearest_wall(tank: &TankShape, open_top: bool, point: [Real; 2]) -> (Real, [Real; 2], Real) {
+    wall_faces(tank, open_top, point)
+        .into_iter()
+        .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
+        .expect("four walls")
+}
+
+/// The four drawn walls of `tank` seen from the tank point `point`: each one's signed distance
+/// (positive inside), inward normal and the point's coordinate along it. A wall that is not
+/// there is infinitely far: the top of an open tank, and its side walls above their tops.
+pub fn wall_faces(
+    tank: &TankShape,
+    open_top: bool,
+    point: [Real; 2],
+) -> [(Real, [Real; 2], Real); 4] {
     let [x, y] = point;
     let (left, right) = (-0.5 * tank.breadth, 0.5 * tank.breadth);
     let (bottom, top) = (tank.bottom_above_axis, tank.bottom_above_axis + tank.height);
     let top_distance = if open_top { Real::INFINITY } else { top - y };
+    let (left_distance, right_distance) = if open_top && y > top {
+        (Real::INFINITY, Real::INFINITY)
+    } else {
+        (x - left, right - x)
+    };
     [
-        (x - left, [1.0, 0.0], y),
-        (right - x, [-1.0, 0.0], y),
+        (left_distance, [1.0, 0.0], y),
+        (right_distance, [-1.0, 0.0], y),
         (y - bottom, [0.0, 1.0], x),
         (top_distance, [0.0, -1.0], x),
     ]
-    .into_iter()
-    .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
-    .expect("four walls")
 }
 
 /// What a wall model is set up from: the tank, where its particles go, and the resolution.
