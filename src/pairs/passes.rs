@@ -71,22 +71,23 @@ pub fn pair_geometry<D: DiffusionTerm>(
     in_range: &mut [u32],
     diffusion: &D,
 ) -> (Real, usize) {
-    let (xi, yi) = (fluid.x[i], fluid.y[i]);
-    let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
-    let density_i = diffusion.particle_density(fluid, i);
+    let c = fluid.columns();
+    let (xi, yi) = (c.x[i], c.y[i]);
+    let (vxi, vyi) = (c.vx[i], c.vy[i]);
+    let density_i = diffusion.particle_density(c.density, i);
     let mut density_rate = 0.0;
     let mut diffusion_sum = 0.0;
     let mut count = 0;
     for &j in neighbors {
         let index = j as usize;
-        let dx = xi - fluid.x[index];
-        let dy = yi - fluid.y[index];
+        let dx = xi - c.x[index];
+        let dy = yi - c.y[index];
         // No range test: the kernel derivative is zero beyond 2h, so the skin's pairs add exact
         // zeros here, and the branch-free packing below drops them (the test is unpredictable).
         let grad = kernel.at(dx * dx + dy * dy);
-        let v_dot_r = (vxi - fluid.vx[index]) * dx + (vyi - fluid.vy[index]) * dy;
-        density_rate += fluid.mass[index] * v_dot_r * grad;
-        diffusion_sum += diffusion.pair(fluid, density_i, index, dy, grad);
+        let v_dot_r = (vxi - c.vx[index]) * dx + (vyi - c.vy[index]) * dy;
+        density_rate += c.mass[index] * v_dot_r * grad;
+        diffusion_sum += diffusion.pair(c.density, density_i, index, dy, grad);
         gradients[count] = grad;
         in_range[count] = j;
         count += (grad != 0.0) as usize;
@@ -106,17 +107,18 @@ pub fn cached_density_rate<D: DiffusionTerm>(
     gradients: &[Real],
     diffusion: &D,
 ) -> Real {
-    let (xi, yi) = (fluid.x[i], fluid.y[i]);
-    let (vxi, vyi) = (fluid.vx[i], fluid.vy[i]);
-    let density_i = diffusion.particle_density(fluid, i);
+    let c = fluid.columns();
+    let (xi, yi) = (c.x[i], c.y[i]);
+    let (vxi, vyi) = (c.vx[i], c.vy[i]);
+    let density_i = diffusion.particle_density(c.density, i);
     let mut density_rate = 0.0;
     let mut diffusion_sum = 0.0;
     for (&grad, &j) in gradients.iter().zip(neighbors) {
         let j = j as usize;
-        let dy = yi - fluid.y[j];
-        let v_dot_r = (vxi - fluid.vx[j]) * (xi - fluid.x[j]) + (vyi - fluid.vy[j]) * dy;
-        density_rate += fluid.mass[j] * v_dot_r * grad;
-        diffusion_sum += diffusion.pair(fluid, density_i, j, dy, grad);
+        let dy = yi - c.y[j];
+        let v_dot_r = (vxi - c.vx[j]) * (xi - c.x[j]) + (vyi - c.vy[j]) * dy;
+        density_rate += c.mass[j] * v_dot_r * grad;
+        diffusion_sum += diffusion.pair(c.density, density_i, j, dy, grad);
     }
     diffusion.add(diffusion_sum, &mut density_rate);
     density_rate
@@ -167,21 +169,25 @@ pub fn particle_forces<W: WallModel>(
         pressure_term,
         physics,
     } = *fluid;
-    let (xi, yi) = (f.x[i], f.y[i]);
+    // Every array cut to the particle count: one bounds check per neighbour (`Columns`).
+    let c = f.columns();
+    let n = f.len();
+    let (vx, vy, pressure_term) = (&vx[..n], &vy[..n], &pressure_term[..n]);
+    let (xi, yi) = (c.x[i], c.y[i]);
     let (vxi, vyi) = (vx[i], vy[i]);
-    let rho_i = f.density[i];
+    let rho_i = c.density[i];
     let pressure_term_i = pressure_term[i];
     let (mut ax, mut ay) = (0.0, -GRAVITY);
     for (&grad, &j) in gradients.iter().zip(fluid_neighbors) {
         let j = j as usize;
-        let dx = xi - f.x[j];
-        let dy = yi - f.y[j];
+        let dx = xi - c.x[j];
+        let dy = yi - c.y[j];
         let r2 = dx * dx + dy * dy;
         let v_dot_r = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy;
         let pi_ij = physics
             .viscosity
-            .pi(v_dot_r, r2, 0.5 * (rho_i + f.density[j]));
-        let coefficient = f.mass[j] * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
+            .pi(v_dot_r, r2, 0.5 * (rho_i + c.density[j]));
+        let coefficient = c.mass[j] * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
         ax -= coefficient * dx;
         ay -= coefficient * dy;
     }

@@ -58,19 +58,14 @@ use crate::{Real, GRAVITY};
 /// pair and once per particle: an implementation that adds nothing (`NoDiffusion`) compiles
 /// the passes exactly as without the term.
 pub trait DiffusionTerm: Sync {
-    /// ρ_i as `pair` takes it (read once per particle; `NoDiffusion` reads nothing).
-    fn particle_density(&self, fluid: &FluidParticles, i: usize) -> Real;
+    /// ρ_i as `pair` takes it, from the particles' densities `density` (read once per
+    /// particle; `NoDiffusion` reads nothing).
+    fn particle_density(&self, density: &[Real], i: usize) -> Real;
 
     /// The contribution of neighbour j to the sum of particle i, whose density is `density_i`,
-    /// with y_i − y_j = `dy` (m) and the pair's (dW/dr)/r = `gradient` (zero beyond 2h).
-    fn pair(
-        &self,
-        fluid: &FluidParticles,
-        density_i: Real,
-        j: usize,
-        dy: Real,
-        gradient: Real,
-    ) -> Real;
+    /// with y_i − y_j = `dy` (m) and the pair's (dW/dr)/r = `gradient` (zero beyond 2h);
+    /// `density` holds every particle's density.
+    fn pair(&self, density: &[Real], density_i: Real, j: usize, dy: Real, gradient: Real) -> Real;
 
     /// Adds particle i's term, from the sum of its pairs' contributions, to its continuity
     /// rate.
@@ -83,12 +78,12 @@ pub struct NoDiffusion;
 
 impl DiffusionTerm for NoDiffusion {
     #[inline(always)]
-    fn particle_density(&self, _: &FluidParticles, _: usize) -> Real {
+    fn particle_density(&self, _: &[Real], _: usize) -> Real {
         0.0
     }
 
     #[inline(always)]
-    fn pair(&self, _: &FluidParticles, _: Real, _: usize, _: Real, _: Real) -> Real {
+    fn pair(&self, _: &[Real], _: Real, _: usize, _: Real, _: Real) -> Real {
         0.0
     }
 
@@ -181,23 +176,14 @@ pub fn fill_volumes(fluid: &FluidParticles, volumes: &mut Vec<Real>) {
 
 impl DiffusionTerm for WithVolumes<'_> {
     #[inline(always)]
-    fn particle_density(&self, fluid: &FluidParticles, i: usize) -> Real {
-        fluid.density[i]
+    fn particle_density(&self, density: &[Real], i: usize) -> Real {
+        density[i]
     }
 
     /// (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
     #[inline(always)]
-    fn pair(
-        &self,
-        fluid: &FluidParticles,
-        density_i: Real,
-        j: usize,
-        dy: Real,
-        gradient: Real,
-    ) -> Real {
-        (density_i - fluid.density[j] + self.term.hydrostatic_difference(dy))
-            * gradient
-            * self.volumes[j]
+    fn pair(&self, density: &[Real], density_i: Real, j: usize, dy: Real, gradient: Real) -> Real {
+        (density_i - density[j] + self.term.hydrostatic_difference(dy)) * gradient * self.volumes[j]
     }
 
     /// D_i = 2 δ h c_s Σ_j (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.

@@ -72,6 +72,40 @@ impl FluidParticles {
     }
 }
 
+/// The arrays a pair loop reads, each cut to the particle count. With their lengths equal
+/// the compiler checks a neighbour index once for all of them, not once per array.
+#[derive(Debug, Clone, Copy)]
+pub struct Columns<'a> {
+    /// x position (m).
+    pub x: &'a [Real],
+    /// y position (m).
+    pub y: &'a [Real],
+    /// x velocity (m/s).
+    pub vx: &'a [Real],
+    /// y velocity (m/s).
+    pub vy: &'a [Real],
+    /// Density (kg/m³).
+    pub density: &'a [Real],
+    /// Mass per unit width (kg/m).
+    pub mass: &'a [Real],
+}
+
+impl FluidParticles {
+    /// The pair loops' view of the arrays (`Columns`).
+    #[inline(always)]
+    pub fn columns(&self) -> Columns<'_> {
+        let n = self.len();
+        Columns {
+            x: &self.x[..n],
+            y: &self.y[..n],
+            vx: &self.vx[..n],
+            vy: &self.vy[..n],
+            density: &self.density[..n],
+            mass: &self.mass[..n],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
