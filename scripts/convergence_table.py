@@ -19,10 +19,10 @@ for path in glob.glob(f"{out}/groups/*/runs/omega_*.toml"):
     rows[(model, value("omega"), dp)] = (value("amplitude_nm"), value("phase_lag_deg"), value("wall_seconds"))
 
 cell = lambda r: f"{r[0]:.3f} N·m, {r[1]:.1f}° ({r[2]:.0f} s)" if r else "not run"
-print("| model | ω (rad/s) | dp = 2.8 mm | dp = 2.0 mm | change |")
-print("|---|---|---|---|---|")
+change = lambda a, b: f"{(b[0] / a[0] - 1) * 100:+.1f}%, {b[1] - a[1]:+.1f}°" if a and b else "–"
+print("| model | ω (rad/s) | dp = 2.8 mm | dp = 2.0 mm | dp = 1.4 mm | 2.8 → 2.0 | 2.0 → 1.4 |")
+print("|---|---|---|---|---|---|---|")
 for model in sorted({key[0] for key in rows}, key=lambda m: (len(m), m)):
     for omega in [2.65, 4.34, 4.87]:
-        a, b = rows.get((model, omega, 0.0028)), rows.get((model, omega, 0.002))
-        change = f"{(b[0] / a[0] - 1) * 100:+.1f}%, {b[1] - a[1]:+.1f}°" if a and b else "–"
-        print(f"| {model} | {omega} | {cell(a)} | {cell(b)} | {change} |")
+        a, b, c = (rows.get((model, omega, dp)) for dp in (0.0028, 0.002, 0.0014))
+        print(f"| {model} | {omega} | {cell(a)} | {cell(b)} | {cell(c)} | {change(a, b)} | {change(b, c)} |")
