@@ -190,9 +190,14 @@ impl Figure for Chart<'_> {
             .draw()
             .map_err(|e| e.to_string())?;
         draw_marks(&mut chart, &self.marks, (x0, x1), (y0, y1), 0.0)?;
-        if let Some(Dashed { label, pieces, .. }) = &self.dashed {
+        let dashed_pieces = self
+            .dashed
+            .as_ref()
+            .map(|d| clipped_pieces(&d.pieces, (y0, y1)))
+            .unwrap_or_default();
+        if let Some(Dashed { label, .. }) = &self.dashed {
             let style = ShapeStyle::from(&RGBColor(200, 100, 0)).stroke_width(2);
-            for (k, piece) in clipped_pieces(pieces, (y0, y1)).into_iter().enumerate() {
+            for (k, piece) in dashed_pieces.iter().cloned().enumerate() {
                 let series = chart
                     .draw_series(DashedLineSeries::new(piece, 8, 5, style))
                     .map_err(|e| e.to_string())?;
@@ -257,7 +262,25 @@ impl Figure for Chart<'_> {
                 .label("reference")
                 .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, RED.filled()));
         }
-        draw_legend(&mut chart)
+        let mut drawn: Vec<&[(Real, Real)]> = dashed_pieces.iter().map(Vec::as_slice).collect();
+        let mut labels: Vec<&str> = Vec::new();
+        if let (Some(dashed), false) = (&self.dashed, dashed_pieces.is_empty()) {
+            labels.push(&dashed.label);
+        }
+        if let Some((label, line)) = &self.line {
+            drawn.push(line);
+            labels.push(label);
+        }
+        for series in &self.sph {
+            drawn.push(&series.points);
+            labels.push(&series.label);
+        }
+        if !self.reference.is_empty() {
+            // Each triangle on its own, not joined.
+            drawn.extend(self.reference.iter().map(std::slice::from_ref));
+            labels.push("reference");
+        }
+        draw_legend(&mut chart, &drawn, &labels)
     }
 }
 
@@ -894,21 +917,128 @@ where
     Ok(())
 }
 
-/// The legend of a chart's labelled series, in its upper left corner.
+/// The corners a legend may take, in order of preference when several hide as little.
+const LEGEND_CORNERS: [SeriesLabelPosition; 4] = [
+    SeriesLabelPosition::UpperLeft,
+    SeriesLabelPosition::UpperRight,
+    SeriesLabelPosition::LowerLeft,
+    SeriesLabelPosition::LowerRight,
+];
+
+/// Font size of legend labels (pixels).
+const LEGEND_FONT: u32 = 15;
+
+/// The corner of a plotting area of `area` pixels where a legend box of `legend` pixels
+/// covers the fewest of `drawn` (pixels from the area's upper left), the earliest of
+/// `LEGEND_CORNERS` on a tie. A long model label otherwise hides the points it names.
+fn emptiest_corner(
+    drawn: &[(i32, i32)],
+    area: (i32, i32),
+    legend: (i32, i32),
+) -> SeriesLabelPosition {
+    // plotters keeps a legend 5 px from the area's edges (`layout_label_area`).
+    let edge = 5;
+    let covered = |corner: &SeriesLabelPosition| {
+        let left = match corner {
+            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerLeft => edge,
+            _ => area.0 - legend.0 - edge,
+        };
+        let top = match corner {
+            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::UpperRight => edge,
+            _ => area.1 - legend.1 - edge,
+        };
+        drawn
+            .iter()
+            .filter(|(x, y)| {
+                (left..=left + legend.0).contains(x) && (top..=top + legend.1).contains(y)
+            })
+            .count()
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperLeft);
+    for corner in LEGEND_CORNERS {
+        let count = covered(&corner);
+        if count < best.0 {
+            best = (count, corner);
+        }
+    }
+    best.1
+}
+
+/// The pixels (from the plotting area's upper left) that the polylines `drawn` pass through,
+/// sampled every 3 pixels or closer along each segment, those outside the area left out.
+fn drawn_pixels<DB: DrawingBackend>(
+    chart: &ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    drawn: &[&[(Real, Real)]],
+) -> Vec<(i32, i32)> {
+    let (xs, ys) = chart.plotting_area().get_pixel_range();
+    let mut pixels = Vec::new();
+    for line in drawn {
+        let points: Vec<(i32, i32)> = line
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .map(|p| {
+                let (x, y) = chart.backend_coord(p);
+                (x - xs.start, y - ys.start)
+            })
+            .collect();
+        pixels.extend(points.first().copied());
+        for pair in points.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let steps = ((b.0 - a.0).abs().max((b.1 - a.1).abs()) / 3).clamp(1, 10_000);
+            pixels.extend(
+                (1..=steps).map(|k| (a.0 + (b.0 - a.0) * k / steps, a.1 + (b.1 - a.1) * k / steps)),
+            );
+        }
+    }
+    let (width, height) = (xs.end - xs.start, ys.end - ys.start);
+    pixels.retain(|(x, y)| (0..=width).contains(x) && (0..=height).contains(y));
+    pixels
+}
+
+/// The legend of a chart's labelled series `labels`, in the corner of its plotting area where
+/// it hides the fewest of the lines and points `drawn` (`emptiest_corner`).
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<
         'a,
         DB,
         Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
     >,
+    drawn: &[&[(Real, Real)]],
+    labels: &[&str],
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
+    let font = (FONT, LEGEND_FONT).into_font();
+    let style = TextStyle::from(font.clone());
+    let mut text = (0, 0);
+    for label in labels {
+        let (w, h) = chart
+            .plotting_area()
+            .estimate_text_size(label, &style)
+            .map_err(|e| e.to_string())?;
+        text = (
+            text.0.max(w as i32),
+            text.1 + (h as i32).max(LEGEND_FONT as i32),
+        );
+    }
+    // plotters adds its key column (30 px) and a margin of 10 px on each side; a line is
+    // taken as 1.25 of the text's height, rounded up here so the box is not underestimated.
+    let legend = (text.0 + 30 + 20, text.1 * 5 / 4 + 20);
+    let (xs, ys) = chart.plotting_area().get_pixel_range();
+    let corner = emptiest_corner(
+        &drawn_pixels(chart, drawn),
+        (xs.end - xs.start, ys.end - ys.start),
+        legend,
+    );
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font((FONT, 15))
+        .position(corner)
+        .label_font(font)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
@@ -1004,7 +1134,13 @@ impl Figure for Curves<'_> {
                     .map_err(|e| e.to_string())?;
             }
         }
-        draw_legend(&mut chart)
+        let drawn: Vec<&[(Real, Real)]> = self.curves.iter().map(|(_, c)| c.as_slice()).collect();
+        let labels: Vec<&str> = self
+            .curves
+            .iter()
+            .map(|(label, _)| label.as_str())
+            .collect();
+        draw_legend(&mut chart, &drawn, &labels)
     }
 }
 
@@ -1141,6 +1277,32 @@ mod tests {
     use super::*;
     use crate::case::WallKind;
     use crate::sph::kernel::KernelShape;
+
+    #[test]
+    fn the_legend_goes_to_the_corner_it_hides_least() {
+        let (area, legend) = ((800, 500), (300, 80));
+        // Nothing drawn: the upper left, as before.
+        assert!(matches!(
+            emptiest_corner(&[], area, legend),
+            SeriesLabelPosition::UpperLeft
+        ));
+        // A curve across the top left (a resonance peak at low frequency): another corner.
+        let peak: Vec<(i32, i32)> = (0..400).map(|x| (x, 40)).collect();
+        assert!(matches!(
+            emptiest_corner(&peak, area, legend),
+            SeriesLabelPosition::UpperRight
+        ));
+        // Points everywhere but the lower right.
+        let mut most: Vec<(i32, i32)> = (0..800)
+            .step_by(10)
+            .flat_map(|x| (0..500).step_by(10).map(move |y| (x, y)))
+            .collect();
+        most.retain(|&(x, y)| x < 450 || y < 380);
+        assert!(matches!(
+            emptiest_corner(&most, area, legend),
+            SeriesLabelPosition::LowerRight
+        ));
+    }
 
     #[test]
     fn the_sph_label_names_the_model_and_its_resolution() {
