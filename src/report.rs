@@ -197,9 +197,9 @@ impl Figure for Chart<'_> {
             .unwrap_or_default();
         if let Some(Dashed { label, .. }) = &self.dashed {
             let style = ShapeStyle::from(&RGBColor(200, 100, 0)).stroke_width(2);
-            for (k, piece) in dashed_pieces.iter().cloned().enumerate() {
+            for (k, piece) in dashed_pieces.iter().enumerate() {
                 let series = chart
-                    .draw_series(DashedLineSeries::new(piece, 8, 5, style))
+                    .draw_series(DashedLineSeries::new(piece.iter().copied(), 8, 5, style))
                     .map_err(|e| e.to_string())?;
                 if k == 0 {
                     series
