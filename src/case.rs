@@ -194,6 +194,15 @@ pub struct SphSection {
     /// existing cases keep their text and fingerprint.
     #[serde(default, skip_serializing_if = "WallSlip::is_free")]
     pub wall_slip: WallSlip,
+    /// The direction of the dummy walls' pressure term (see `WallPressureForce`): `"central"`
+    /// (the default: along the pair's line, Adami, Hu & Adams 2012 eq. 5) or `"normal"` (along
+    /// the wall particle's band normal, ours: the band pushes as a smooth face, without the
+    /// sideways pull of its lattice that makes a liquid stick to the wall; docs/fidelity.md).
+    /// Only with `walls = "dummy"`: the repulsive walls push along their normal already. Left
+    /// out of the TOML when it is the default, so that the existing cases keep their text and
+    /// fingerprint.
+    #[serde(default, skip_serializing_if = "WallPressureForce::is_central")]
+    pub wall_pressure_force: WallPressureForce,
     /// δ of the δ-SPH density diffusion in the continuity equation (Molteni & Colagrossi 2009,
     /// Comput. Phys. Commun. 180, 861-872: D_a = δ h c_s Σ_b ψ_ab·∇_a W_ab V_b, fluid pairs
     /// only; `sph::diffusion`); 0.1 is their value. Absent or 0: off, the paper's eq. (4)
@@ -299,6 +308,7 @@ impl std::str::FromStr for WallKind {
 }
 
 pub use crate::sph::viscosity::WallSlip;
+pub use crate::walls::adami2012::WallPressureForce;
 
 /// How the particles are advanced in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -818,6 +828,13 @@ impl Case {
                         field: "sph.wall_slip",
                         value: format!("\"{}\"", s.wall_slip.name()),
                         allowed: "must be \"free\" with sph.walls = \"repulsive\": the repulsive walls push the liquid along their normal only and have no viscous term to make a no-slip wall; use sph.walls = \"dummy\"".into(),
+                    });
+                }
+                if s.wall_pressure_force != WallPressureForce::Central {
+                    return Err(CaseError::Invalid {
+                        field: "sph.wall_pressure_force",
+                        value: format!("\"{}\"", s.wall_pressure_force.name()),
+                        allowed: "must be \"central\" with sph.walls = \"repulsive\": it chooses the direction of the dummy walls' pressure term, and the repulsive walls push along their normal already; use sph.walls = \"dummy\"".into(),
                     });
                 }
                 self.validate_repulsive_load()?

@@ -379,8 +379,8 @@ pub struct SweepSeries<'a> {
 }
 
 /// The legend label of a case's SPH series: its wall model, kernel and particle spacing, and the
-/// options that change the model when set (h/dp off the kernel's default, no-slip walls, density
-/// diffusion, particle shifting), e.g. "SPH, dummy walls, Wendland C2, dp = 2.8 mm": two sweeps
+/// options that change the model when set (h/dp off the kernel's default, no-slip walls, the
+/// normal wall pressure force, density diffusion, particle shifting), e.g. "SPH, dummy walls, Wendland C2, dp = 2.8 mm": two sweeps
 /// of one tank on one figure are told apart by what was simulated.
 pub fn sph_model_label(case: &Case) -> String {
     let sph = &case.sph;
@@ -394,6 +394,9 @@ pub fn sph_model_label(case: &Case) -> String {
     }
     if sph.wall_slip != crate::case::WallSlip::Free {
         parts.push(format!("{} walls", sph.wall_slip.name()));
+    }
+    if sph.wall_pressure_force != crate::case::WallPressureForce::Central {
+        parts.push(format!("{} wall pressure", sph.wall_pressure_force.name()));
     }
     if sph.density_diffusion != 0.0 {
         parts.push(format!("δ-SPH δ = {}", sph.density_diffusion));

@@ -1,6 +1,6 @@
 //! Every bad case value is refused with a message naming the field and the value.
 
-use slosh::case::{Case, CaseError, WallSlip, DEFAULT_CASE_TOML};
+use slosh::case::{Case, CaseError, WallPressureForce, WallSlip, DEFAULT_CASE_TOML};
 
 /// The default case with `line` (a `key = value` of the default file) replaced by `new`.
 fn with(old: &str, new: &str) -> String {
@@ -248,4 +248,43 @@ fn wall_slip_values() {
         assert_eq!(slip.name().parse::<WallSlip>(), Ok(slip));
     }
     assert!("sticky".parse::<WallSlip>().unwrap_err().contains("sticky"));
+}
+
+#[test]
+fn wall_pressure_force_values() {
+    let field = |walls: &str, force: &str| {
+        format!("integrator = \"leapfrog\"\nwalls = \"{walls}\"\nwall_pressure_force = \"{force}\"")
+    };
+    // The repulsive walls push along their normal already: refused, naming the field and value.
+    let message = error_of(&with("integrator =", &field("repulsive", "normal")));
+    assert!(
+        message.contains("sph.wall_pressure_force")
+            && message.contains("\"normal\"")
+            && message.contains("repulsive"),
+        "{message}"
+    );
+    let unknown = error_of(&with("integrator =", &field("dummy", "sideways")));
+    assert!(
+        unknown.contains("wall_pressure_force")
+            && unknown.contains("sideways")
+            && unknown.contains("normal"),
+        "{unknown}"
+    );
+    let normal = Case::from_toml(&with("integrator =", &field("dummy", "normal"))).unwrap();
+    assert_eq!(normal.sph.wall_pressure_force, WallPressureForce::Normal);
+    assert_eq!(Case::from_toml(&normal.to_toml()).unwrap(), normal);
+    // "central" written out is the default: the same case, text and fingerprint.
+    let central = Case::from_toml(&with("integrator =", &field("repulsive", "central"))).unwrap();
+    let default = Case::from_toml(DEFAULT_CASE_TOML).unwrap();
+    assert_eq!(central, default);
+    assert_eq!(central.fingerprint(), default.fingerprint());
+    assert!(!default.to_toml().contains("wall_pressure_force"));
+    assert_ne!(normal.fingerprint(), default.fingerprint());
+    for force in WallPressureForce::ALL {
+        assert_eq!(force.name().parse::<WallPressureForce>(), Ok(force));
+    }
+    assert!("sideways"
+        .parse::<WallPressureForce>()
+        .unwrap_err()
+        .contains("sideways"));
 }

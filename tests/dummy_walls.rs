@@ -4,7 +4,7 @@
 
 mod common;
 
-use slosh::case::{Case, WallKind};
+use slosh::case::{Case, WallKind, WallPressureForce};
 use slosh::probes::{gauge_elevation, probe_pressure};
 use slosh::run::{max_speed, settle, Silent};
 use slosh::solver::Simulation;
@@ -346,5 +346,43 @@ fn with_the_recommended_model_the_half_degree_heel_is_the_static_moment() {
     assert!(
         (moment / expected - 1.0).abs() < 0.02,
         "{moment} N·m/m against the exact {expected}"
+    );
+}
+
+/// The coarse paper tank at spacing `dp` with dummy walls whose pressure term acts along the band
+/// normal (`sph.wall_pressure_force = "normal"`), cubic spline, no diffusion.
+fn dummy_normal(dp: Real) -> Case {
+    let mut case = common::coarse_case();
+    case.sph.walls = WallKind::Dummy;
+    case.sph.wall_pressure_force = WallPressureForce::Normal;
+    case.sph.particle_spacing = dp;
+    case.sph.boundary_spacing = dp;
+    case
+}
+
+#[test]
+fn with_the_normal_wall_pressure_force_the_half_degree_heel_is_the_static_moment() {
+    // The 2% at 0.5°, at dp = 2.5 mm as the ignored central-force test above (−7.5%
+    // there): a smooth band lets the liquid slide to its level. ~2 min.
+    let (moment, expected) = common::heeled_moment_of(dummy_normal(0.0025), 0.5);
+    eprintln!(
+        "0.5° heel, normal wall pressure: {moment:.6} N·m/m against the exact {expected:.6} ({:+.3}%)",
+        100.0 * (moment / expected - 1.0)
+    );
+    assert!(
+        (moment / expected - 1.0).abs() < 0.02,
+        "{moment} N·m/m against the exact {expected}"
+    );
+}
+
+#[test]
+fn with_the_normal_wall_pressure_force_the_angular_momentum_balance_closes() {
+    // The pressure term is not central then: the balance holds only if the loads take its
+    // moment through the fluid particle, as the reaction of exactly the force it feels.
+    let (worst, largest_moment, _) = angular_momentum_balance(&dummy_normal(0.005));
+    // 1% of the moment amplitude: the bound.
+    assert!(
+        worst < 0.01 * largest_moment,
+        "dL/dt departs from the moments by {worst:.3e} N·m/m (amplitude {largest_moment:.3})"
     );
 }

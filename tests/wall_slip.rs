@@ -30,7 +30,7 @@
 
 mod common;
 
-use slosh::case::{Case, WallKind, WallSlip};
+use slosh::case::{Case, WallKind, WallPressureForce, WallSlip};
 use slosh::motion::{MotionTable, TankMotion};
 use slosh::run::{settle, Silent};
 use slosh::solver::Simulation;
@@ -57,11 +57,11 @@ const COMPARISON_TIME: Real = 0.2;
 /// same mean off Stokes' profile.
 const FAR_FIELD: Real = 2.0 / 3.0;
 
-/// A long shallow tank with dummy walls of slip `slip`: B = 1.2 m, a layer d = 0.15 m deep, dp =
+/// A long shallow tank with dummy walls of slip `slip` and pressure force `pressure_force`: B = 1.2 m, a layer d = 0.15 m deep, dp =
 /// 5 mm (240 × 30 particles), c_s = 20 m/s (10·√(2 g d) = 17 m/s, rounded up), and α = 0.4:
 /// ν = α h c_s / 16 = 3.25e-3 m²/s, large enough that the Stokes layer spans 12 dp by the
 /// comparison.
-fn sliding_layer(slip: WallSlip) -> Case {
+fn sliding_layer(slip: WallSlip, pressure_force: WallPressureForce) -> Case {
     let mut case = common::coarse_case();
     case.tank.breadth = 1.2;
     case.tank.height = 0.25;
@@ -72,6 +72,7 @@ fn sliding_layer(slip: WallSlip) -> Case {
     case.sph.viscosity_alpha = 0.4;
     case.sph.walls = WallKind::Dummy;
     case.sph.wall_slip = slip;
+    case.sph.wall_pressure_force = pressure_force;
     case.motion.roll_amplitude_deg = 0.0;
     case.run.settling_time = 0.5;
     case.validate().expect("the sliding layer is valid");
@@ -186,10 +187,14 @@ fn middle_momentum(sim: &Simulation, case: &Case) -> Real {
     momentum / (case.liquid.density * third) - far_field * case.liquid.depth
 }
 
-/// Settles the layer, slides the tank, and returns ∫ u dy in the middle third against the
+/// Settles the layer (`slip`, `pressure_force`), slides the tank, and returns ∫ u dy in the middle third against the
 /// Stokes reference at the sample times (s), less its value when the slide starts.
-fn slide(slip: WallSlip, times: &[Real]) -> Vec<(Real, Real, Real)> {
-    let case = sliding_layer(slip);
+fn slide(
+    slip: WallSlip,
+    pressure_force: WallPressureForce,
+    times: &[Real],
+) -> Vec<(Real, Real, Real)> {
+    let case = sliding_layer(slip, pressure_force);
     let nu = artificial_kinematic_viscosity(&case);
     let mut sim = Simulation::new(&case);
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
@@ -208,7 +213,7 @@ fn slide(slip: WallSlip, times: &[Real]) -> Vec<(Real, Real, Real)> {
         let measured = middle_momentum(&sim, &case) - initial;
         let reference = stokes_momentum(nu, sim.time(), case.liquid.depth);
         eprintln!(
-            "{slip:?}: t = {:.3} s, ∫u dy = {measured:.4e} m²/s, Stokes {reference:.4e} (ratio {:.3})",
+            "{slip:?}, {pressure_force:?} pressure force: t = {:.3} s, ∫u dy = {measured:.4e} m²/s, Stokes {reference:.4e} (ratio {:.3})",
             sim.time(),
             measured / reference
         );
@@ -242,13 +247,29 @@ fn the_stokes_reference_integrates_to_its_closed_form() {
 #[test]
 #[ignore = "fails (measured 2026-12-17, dp = 5 mm) at t = 0.2 s: no slip ∫(u − u_∞)dy = 3.80e-3 m²/s, 1.53 × Stokes \
             (2.48e-3 with ν = α h c_s/16; bound ±15%); free slip 9.2e-4, 0.37 × Stokes (bound 5%): \
-            the free-slip wall drags the bottom rows (0.02 m/s in the bottom 2 cm at 0.1 s), through \
-            the pressure term of the aligned wall lattice or Π on the rows' bobbing; not yet separated"]
-fn a_no_slip_bottom_drags_the_layer_as_stokes_first_problem_and_a_free_slip_one_does_not() {
+            the free-slip wall drags the bottom rows (0.02 m/s in the bottom 2 cm at 0.1 s) through \
+            the sideways part of the central pressure term (separated 2026-12-22: 0.37 with the wall \
+            pairs' Π off, 0.05 with the pressure term along the band normal; the other test)"]
+fn with_central_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
+    stokes_first_problem(WallPressureForce::Central);
+}
+
+#[test]
+#[ignore = "fails (measured 2026-12-22, dp = 5 mm) at t = 0.2 s: no slip 3.63e-3 m²/s, 1.465 × Stokes \
+            (bound ±15%; 1.19 at 0.1 s: the no-slip layer thickens faster than ν = α h c_s/16 says, \
+            √2 × Stokes would be the all-pairs α h c_s/8); free slip 1.26e-4, 0.051 × Stokes (bound 5%), \
+            0.005 m/s uniform over the bottom 6 cm: the end walls' push, no longer a drag"]
+fn with_normal_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
+    stokes_first_problem(WallPressureForce::Normal);
+}
+
+/// Slides the layer with free slip and with no slip, both with `pressure_force`, and checks the
+/// no-slip momentum against Stokes' first problem and the free-slip one against none.
+fn stokes_first_problem(pressure_force: WallPressureForce) {
     assert!(COMPARISON_TIME * (GRAVITY * 0.15).sqrt() < 0.4);
     let times = [0.1, COMPARISON_TIME];
-    let free = slide(WallSlip::Free, &times);
-    let no_slip = slide(WallSlip::NoSlip, &times);
+    let free = slide(WallSlip::Free, pressure_force, &times);
+    let no_slip = slide(WallSlip::NoSlip, pressure_force, &times);
     let (_, free_momentum, reference) = free[free.len() - 1];
     let (_, no_slip_momentum, _) = no_slip[no_slip.len() - 1];
     // Bounds set before the run: 15% on the no-slip momentum, for ν's continuum derivation at a

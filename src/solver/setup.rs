@@ -80,9 +80,12 @@ impl Simulation {
                 &setup,
                 case.sph.boundary_force_coefficient,
             )),
-            WallKind::Dummy => {
-                Walls::Dummy(DummyWalls::for_tank(&setup, &physics, case.sph.wall_slip))
-            }
+            WallKind::Dummy => Walls::Dummy(DummyWalls::for_tank(
+                &setup,
+                &physics,
+                case.sph.wall_slip,
+                case.sph.wall_pressure_force,
+            )),
         };
         let fluid = initial_lattice(case, &eos);
         let n = fluid.len();

@@ -33,9 +33,25 @@
 //!   wall particle without fluid neighbours keeps v_w. The artificial viscosity is meant to
 //!   act on a slide along the wall as a kinematic viscosity; against Stokes' first problem
 //!   (`tests/wall_slip.rs`, ignored as failing) it drags too much: 1.53 times Stokes'
-//!   momentum, and free slip 0.37 times it, where it should give none. The paper applies
+//!   momentum, and free slip 0.37 times it, where it should give none. With the normal
+//!   pressure force (below) free slip gives 0.05 and no slip 1.47. The paper applies
 //!   eq. (23) to its physical viscous term; here it enters Monaghan's Π, the model's only
 //!   viscosity.
+//!
+//! The direction of the pressure term is chosen by `sph.wall_pressure_force`:
+//!
+//! - `"central"` (the default): along r_iw, as in Adami et al.'s eq. (5). The band is a
+//!   lattice, so for a particle that is not straight above a wall particle this term has a
+//!   sideways part, towards the hollows between wall particles. A liquid sliding along the
+//!   wall must climb out of them: the walls act like a washboard. That sideways part is
+//!   what dragged the free-slip layer above (0.37 of Stokes' momentum; 0.37 also with the
+//!   wall pairs' Π switched off). At 0.5° of roll it is the stick-slip that holds the
+//!   liquid back from its level (docs/fidelity.md).
+//! - `"normal"` (ours): the same pressure term projected on the wall particle's band normal
+//!   n_w, so the band pushes as a smooth face. The viscous term stays central. The pair force
+//!   is then not central, so its reaction on the tank is taken along the same line through
+//!   the fluid particle: the load's moment is the opposite of the walls' moment on the liquid
+//!   (`tests/dummy_walls.rs` checks the balance).
 //!
 //! The continuity equation keeps the rigid v_w with either. The pair
 //! term stays central, so the balances below hold. The extrapolated pressure is floored at
@@ -52,8 +68,8 @@
 //! within dp/4 of one (`FaceContact`, ours), which a liquid at rest, sitting dp/2 off the
 //! faces, never feels.
 //!
-//! Every wall pair term is a force along r_iw (the faces' push acts along a face normal, through
-//! the particle), so the load on the tank is exactly the reaction
+//! With the central pressure force every wall pair term is a force along r_iw (the faces' push
+//! acts along a face normal, through the particle), so the load on the tank is exactly the reaction
 //! of what the walls do to the liquid (action equals reaction): the force of wall particle a on
 //! fluid particle i is F_ia = −m_i m_a (p_i/ρ_i² + p_a/ρ_a² + Π_ia) ∇_i W_ia, and the moment about
 //! the roll axis, M = −Σ (r_a − axis) × F_ia (eq. 12 of the Delorme paper), is the same whether
@@ -72,6 +88,7 @@ use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::sph::shifting::ShiftSums;
 use crate::sph::viscosity::{ArtificialViscosity, WallSlip};
 use crate::{Real, GRAVITY};
+use serde::{Deserialize, Serialize};
 
 /// The rigid motion of the tank at the current placement, for the wall velocities and the
 /// acceleration of eq. (27).
@@ -100,6 +117,56 @@ impl RigidMotion {
     }
 }
 
+/// The direction of a wall particle's pressure term on a fluid particle (`sph.wall_pressure_force`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallPressureForce {
+    /// Along the pair's line r_iw, as Adami et al. 2012 have it (eq. 5 with the wall particles as
+    /// neighbours): a central force. The band's lattice then pushes a particle sideways as well,
+    /// towards the hollows between wall particles, and a liquid sliding along the wall has to
+    /// climb out of them (module documentation).
+    #[default]
+    Central,
+    /// Along the wall particle's band normal n_w (ours): the same pressure term projected on
+    /// n_w, −m_w (p_i/ρ_i² + p_w/ρ_w²) (∇_i W_iw·n_w) n_w, so the band pushes as a smooth wall
+    /// face, with no sideways part; the viscous term stays along r_iw. Not central: its
+    /// reaction on the tank acts along the same line through the fluid particle.
+    Normal,
+}
+
+impl WallPressureForce {
+    /// The case-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            WallPressureForce::Central => "central",
+            WallPressureForce::Normal => "normal",
+        }
+    }
+
+    /// Whether this is the default, Adami et al.'s central pair term.
+    pub fn is_central(&self) -> bool {
+        *self == WallPressureForce::Central
+    }
+
+    /// Every choice, in the order the docs list them.
+    pub const ALL: [WallPressureForce; 2] = [WallPressureForce::Central, WallPressureForce::Normal];
+}
+
+impl std::str::FromStr for WallPressureForce {
+    type Err = String;
+
+    /// The case-file spellings, for the command line.
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text {
+            "central" => Ok(WallPressureForce::Central),
+            "normal" => Ok(WallPressureForce::Normal),
+            other => Err(format!(
+                "unknown wall pressure force `{other}`: central or normal"
+            )),
+        }
+    }
+}
+
 /// Dummy wall particles after Adami et al. 2012 (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct DummyWalls {
@@ -117,6 +184,8 @@ pub struct DummyWalls {
     pressure_term: Vec<Real>,
     /// The slip condition of the viscous term (`sph.wall_slip`).
     slip: WallSlip,
+    /// The direction of the pair's pressure term (`sph.wall_pressure_force`).
+    pressure_force: WallPressureForce,
     /// Each wall particle's velocity in the viscous term with no slip, ṽ_w = 2 v_w − v̂_w
     /// (eq. 23), x (m/s); v_w where the particle has no fluid neighbour. Unused with free slip.
     no_slip_vx: Vec<Real>,
@@ -145,8 +214,14 @@ pub struct DummyWalls {
 impl DummyWalls {
     /// The dummy walls of `setup`'s tank as drawn (the wall rectangle is not used: the band lies
     /// behind the drawn walls), with the fluid's kernel, equation of state and viscosity, and the
-    /// slip condition `slip` of the viscous term.
-    pub fn for_tank(setup: &WallSetup, physics: &FluidPhysics, slip: WallSlip) -> Self {
+    /// slip condition `slip` of the viscous term and the direction `pressure_force` of the
+    /// pressure term.
+    pub fn for_tank(
+        setup: &WallSetup,
+        physics: &FluidPhysics,
+        slip: WallSlip,
+        pressure_force: WallPressureForce,
+    ) -> Self {
         let (particles, cell) = dummy_lattice(
             &setup.tank,
             setup.particle_spacing,
@@ -163,6 +238,7 @@ impl DummyWalls {
             density: vec![eos.reference_density; n],
             pressure_term: vec![0.0; n],
             slip,
+            pressure_force,
             no_slip_vx: vec![0.0; n],
             no_slip_vy: vec![0.0; n],
             sums: vec![[0.0; 6]; n],
@@ -199,6 +275,21 @@ impl DummyWalls {
         let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
         let r2 = dx * dx + dy * dy;
         let grad = self.gradients.at(r2);
+        let pi = self.viscous_pi(a, i, dx, dy, r2);
+        // Eq. (5) as Adami et al. have it: a fluid particle in tension is pulled by the wall
+        // (flooring this pair term cost 8.6% of the 0.5° moment at 2.0 rad/s; module doc).
+        (
+            self.mass * (i.pressure_term + self.pressure_term[a] + pi) * grad,
+            dx,
+            dy,
+        )
+    }
+
+    /// Π_iw of eq. (6) for wall particle a and the fluid particle `i` at distance vector
+    /// (dx, dy) = x_i − x_a, r2 = |x_i − x_a|², with the relative velocity `sph.wall_slip` chooses.
+    #[inline]
+    fn viscous_pi(&self, a: usize, i: &FluidPoint, dx: Real, dy: Real, r2: Real) -> Real {
+        let b = &self.particles;
         let v_dot_r = match self.slip {
             // Free slip: only the relative velocity along the wall particle's normal enters Π
             // (eq. 6), so Π damps the approach to the wall and not a slide along it.
@@ -211,13 +302,41 @@ impl DummyWalls {
             // Π stays a scalar on the central pair term, so the pair force stays along r_iw.
             WallSlip::NoSlip => (i.vx - self.no_slip_vx[a]) * dx + (i.vy - self.no_slip_vy[a]) * dy,
         };
-        let pi = self
-            .viscosity
-            .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]));
-        // Eq. (5) as Adami et al. have it: a fluid particle in tension is pulled by the wall
-        // (flooring this pair term cost 8.6% of the 0.5° moment at 2.0 rad/s; module doc).
+        self.viscosity
+            .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]))
+    }
+
+    /// The pair term of `pair` as its pressure and viscous parts, for the normal pressure force:
+    /// the acceleration of i is −pressure·((x_i − x_a)·n_a) n_a − viscous·(x_i − x_a). Returns the
+    /// two coefficients and the distance vector; zero beyond 2h.
+    #[inline]
+    fn pair_parts(&self, a: usize, i: &FluidPoint) -> (Real, Real, Real, Real) {
+        let b = &self.particles;
+        let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
+        let r2 = dx * dx + dy * dy;
+        let grad = self.gradients.at(r2);
+        let pi = self.viscous_pi(a, i, dx, dy, r2);
+        let scale = self.mass * grad;
         (
-            self.mass * (i.pressure_term + self.pressure_term[a] + pi) * grad,
+            scale * (i.pressure_term + self.pressure_term[a]),
+            scale * pi,
+            dx,
+            dy,
+        )
+    }
+
+    /// The acceleration of fluid particle `i` by wall particle a with the normal pressure force
+    /// (`WallPressureForce::Normal`), and the distance vector x_i − x_a.
+    #[inline]
+    fn normal_pair(&self, a: usize, i: &FluidPoint) -> ([Real; 2], Real, Real) {
+        let (pressure, viscous, dx, dy) = self.pair_parts(a, i);
+        let (nx, ny) = (self.particles.nx[a], self.particles.ny[a]);
+        let along_normal = pressure * (dx * nx + dy * ny);
+        (
+            [
+                -(along_normal * nx + viscous * dx),
+                -(along_normal * ny + viscous * dy),
+            ],
             dx,
             dy,
         )
@@ -503,8 +622,25 @@ impl WallModel for DummyWalls {
         let (mut ax, mut ay) = (out.ax, out.ay);
         let mut reaction = BoundaryReaction::default();
         let mut nearest_wall = Real::INFINITY;
+        let normal = self.pressure_force == WallPressureForce::Normal;
         for &a in self.pairs.of(i) {
             let a = a as usize;
+            if normal {
+                let ([gx, gy], dx, dy) = self.normal_pair(a, &point);
+                if gx == 0.0 && gy == 0.0 {
+                    continue;
+                }
+                ax += gx;
+                ay += gy;
+                // Not central: the reaction on the tank acts along the same line through the
+                // particle, so the moment is taken at x_i (the liquid's balance closes).
+                let (fx, fy) = (m_i * gx, m_i * gy);
+                reaction.force_x += fx;
+                reaction.force_y += fy;
+                reaction.moment += point.x * fy - point.y * fx;
+                nearest_wall = nearest_wall.min((dx * dx + dy * dy).sqrt());
+                continue;
+            }
             let (coefficient, dx, dy) = self.pair(a, &point);
             if coefficient == 0.0 {
                 continue;
@@ -572,6 +708,12 @@ impl WallModel for DummyWalls {
             };
             for &a in self.pairs.of(i) {
                 let a = a as usize;
+                if self.pressure_force == WallPressureForce::Normal {
+                    let ([gx, gy], _, _) = self.normal_pair(a, &point);
+                    forces[a][0] -= f.mass[i] * gx;
+                    forces[a][1] -= f.mass[i] * gy;
+                    continue;
+                }
                 let (coefficient, dx, dy) = self.pair(a, &point);
                 // The wall feels the opposite of its force on i, −m_i·coefficient·r_ia.
                 forces[a][0] += f.mass[i] * coefficient * dx;
