@@ -342,7 +342,8 @@ impl Integrator {
 }
 
 /// Model choices laid over a case's own (`slosh validate` and `slosh bench`: `--walls --kernel
-/// --smoothing-ratio --diffusion`), to set the models side by side; None keeps the case's.
+/// --smoothing-ratio --diffusion --wall-pressure-force`), to set the models side by side; None
+/// keeps the case's.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ModelOverride {
     /// `sph.walls`.
@@ -353,6 +354,8 @@ pub struct ModelOverride {
     pub smoothing_ratio: Option<Real>,
     /// `sph.density_diffusion` (δ).
     pub density_diffusion: Option<Real>,
+    /// `sph.wall_pressure_force` (dummy walls).
+    pub wall_pressure_force: Option<WallPressureForce>,
 }
 
 impl ModelOverride {
@@ -372,6 +375,9 @@ impl ModelOverride {
         if let Some(delta) = self.density_diffusion {
             sph.density_diffusion = delta;
         }
+        if let Some(force) = self.wall_pressure_force {
+            sph.wall_pressure_force = force;
+        }
     }
 
     /// The overrides as the command-line flags that set them (" --walls dummy …"), empty when
@@ -389,6 +395,9 @@ impl ModelOverride {
         }
         if let Some(d) = self.density_diffusion {
             flags += &format!(" --diffusion {d}");
+        }
+        if let Some(f) = self.wall_pressure_force {
+            flags += &format!(" --wall-pressure-force {}", f.name());
         }
         flags
     }

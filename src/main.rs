@@ -232,6 +232,9 @@ enum Command {
         /// δ of the density diffusion; the case's own when omitted.
         #[arg(long, allow_negative_numbers = true)]
         diffusion: Option<Real>,
+        /// The dummy walls' pressure force (`sph.wall_pressure_force`); the case's own when omitted.
+        #[arg(long)]
+        wall_pressure_force: Option<slosh::case::WallPressureForce>,
         /// The case to scale (e.g. with `sph.density_diffusion` set, to time a model option);
         /// the paper's case when omitted.
         #[arg(long)]
@@ -265,6 +268,10 @@ enum Command {
         /// Colagrossi's); each case's own (none) when omitted.
         #[arg(long, allow_negative_numbers = true)]
         diffusion: Option<Real>,
+        /// The dummy walls' pressure force in every case (`sph.wall_pressure_force`: central or
+        /// normal); each case's own (central) when omitted.
+        #[arg(long)]
+        wall_pressure_force: Option<slosh::case::WallPressureForce>,
         /// Output folder.
         #[arg(long, default_value = "slosh-validation")]
         out: PathBuf,
@@ -506,6 +513,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             kernel,
             smoothing_ratio,
             diffusion,
+            wall_pressure_force,
             case,
         } => {
             let base = load_case(case.as_deref())?;
@@ -514,6 +522,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 kernel,
                 smoothing_ratio,
                 density_diffusion: diffusion,
+                wall_pressure_force,
             };
             let case = slosh::bench::case_for(&base, particles, sim_time, &model);
             slosh::bench::validate(&case)?;
@@ -529,6 +538,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             kernel,
             smoothing_ratio,
             diffusion,
+            wall_pressure_force,
             out,
         } => validate(
             only.as_deref(),
@@ -539,6 +549,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 kernel,
                 smoothing_ratio,
                 density_diffusion: diffusion,
+                wall_pressure_force,
             },
             &out,
             allow_large,
@@ -1353,6 +1364,7 @@ fn bench_models(
                     kernel: Some(k),
                     smoothing_ratio: ratio,
                     density_diffusion: Some(d),
+                    wall_pressure_force: None,
                 });
             }
         }

@@ -157,6 +157,7 @@ fn every_case_is_valid_with_either_wall_model_and_kernel() {
                     kernel: Some(kernel),
                     smoothing_ratio: None,
                     density_diffusion: Some(0.1),
+                    wall_pressure_force: None,
                 };
                 case.clone()
                     .with_model(&model)
