@@ -21,6 +21,8 @@ models=(
     "repulsive|"
     "dummy|--walls dummy"
     "dummy, δ = 0.1|--walls dummy --diffusion 0.1"
+    "dummy, normal wall pressure|--walls dummy --wall-pressure-force normal"
+    "dummy, normal wall pressure, δ = 0.1|--walls dummy --wall-pressure-force normal --diffusion 0.1"
     "dummy, Wendland C2|--walls dummy --kernel wendland-c2"
     "dummy, Wendland C2, δ = 0.1|--walls dummy --kernel wendland-c2 --diffusion 0.1"
     "dummy, Wendland C2 at h = 1.6 dp|--walls dummy --kernel wendland-c2 --smoothing-ratio 1.6"

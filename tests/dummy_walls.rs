@@ -324,6 +324,8 @@ fn dummy_wendland(dp: Real) -> slosh::case::Case {
 }
 
 #[test]
+#[ignore = "passes (−1.84%, measured 2026-12-17); about 4 min, left out of CI to keep it inside 30 min: \
+            the recommended model's test below covers the Wendland kernel at 0.5°"]
 fn with_the_wendland_kernel_the_half_degree_heel_is_the_static_moment() {
     // The issue's 2% at 0.5°, as for the cubic spline above, at dp = 2.5 mm: measured −1.84%
     // there, and −3.49% at 5 mm (which fails; chosen after seeing it, as the 3° test's). ~3 min.
