@@ -14,8 +14,8 @@ command -v valgrind >/dev/null || { echo "valgrind is needed (apt-get install va
 models=(
     "repulsive, cubic (the paper's)|--walls repulsive"
     "dummy, cubic|--walls dummy"
-    "dummy, cubic, normal wall pressure|--walls dummy --wall-pressure-force normal"
-    "dummy, cubic, normal wall pressure, δ = 0.1|--walls dummy --wall-pressure-force normal --diffusion 0.1"
+    "dummy, cubic, smooth wall pressure|--walls dummy --wall-pressure-force smooth"
+    "dummy, cubic, smooth wall pressure, δ = 0.1|--walls dummy --wall-pressure-force smooth --diffusion 0.1"
     "dummy, Wendland C2 (h = 2 dp)|--walls dummy --kernel wendland-c2"
     "dummy, Wendland C2 (h = 2 dp), δ = 0.1|--walls dummy --kernel wendland-c2 --diffusion 0.1"
     "dummy, Wendland C2 (h = 1.6 dp)|--walls dummy --kernel wendland-c2 --smoothing-ratio 1.6"

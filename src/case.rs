@@ -195,9 +195,10 @@ pub struct SphSection {
     #[serde(default, skip_serializing_if = "WallSlip::is_free")]
     pub wall_slip: WallSlip,
     /// The direction of the dummy walls' pressure term (see `WallPressureForce`): `"central"`
-    /// (the default: along the pair's line, Adami, Hu & Adams 2012 eq. 5) or `"normal"` (along
-    /// the wall particle's band normal, ours: the band pushes as a smooth face, without the
-    /// sideways pull of its lattice that makes a liquid stick to the wall; docs/fidelity.md).
+    /// (the default: along the pair's line, Adami, Hu & Adams 2012 eq. 5) or `"smooth"` (ours:
+    /// along the wall the difference form of the pair term, so that a uniform pressure pushes
+    /// only along the wall's normal, without the sideways pull of the band's lattice that makes
+    /// a liquid stick to the wall; docs/fidelity.md).
     /// Only with `walls = "dummy"`: the repulsive walls push along their normal already. Left
     /// out of the TOML when it is the default, so that the existing cases keep their text and
     /// fingerprint.

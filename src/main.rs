@@ -269,7 +269,7 @@ enum Command {
         #[arg(long, allow_negative_numbers = true)]
         diffusion: Option<Real>,
         /// The dummy walls' pressure force in every case (`sph.wall_pressure_force`: central or
-        /// normal); each case's own (central) when omitted.
+        /// smooth); each case's own (central) when omitted.
         #[arg(long)]
         wall_pressure_force: Option<slosh::case::WallPressureForce>,
         /// Output folder.

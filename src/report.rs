@@ -380,7 +380,7 @@ pub struct SweepSeries<'a> {
 
 /// The legend label of a case's SPH series: its wall model, kernel and particle spacing, and the
 /// options that change the model when set (h/dp off the kernel's default, no-slip walls, the
-/// normal wall pressure force, density diffusion, particle shifting), e.g. "SPH, dummy walls, Wendland C2, dp = 2.8 mm": two sweeps
+/// smooth wall pressure force, density diffusion, particle shifting), e.g. "SPH, dummy walls, Wendland C2, dp = 2.8 mm": two sweeps
 /// of one tank on one figure are told apart by what was simulated.
 pub fn sph_model_label(case: &Case) -> String {
     let sph = &case.sph;

@@ -256,10 +256,10 @@ fn wall_pressure_force_values() {
         format!("integrator = \"leapfrog\"\nwalls = \"{walls}\"\nwall_pressure_force = \"{force}\"")
     };
     // The repulsive walls push along their normal already: refused, naming the field and value.
-    let message = error_of(&with("integrator =", &field("repulsive", "normal")));
+    let message = error_of(&with("integrator =", &field("repulsive", "smooth")));
     assert!(
         message.contains("sph.wall_pressure_force")
-            && message.contains("\"normal\"")
+            && message.contains("\"smooth\"")
             && message.contains("repulsive"),
         "{message}"
     );
@@ -267,19 +267,19 @@ fn wall_pressure_force_values() {
     assert!(
         unknown.contains("wall_pressure_force")
             && unknown.contains("sideways")
-            && unknown.contains("normal"),
+            && unknown.contains("smooth"),
         "{unknown}"
     );
-    let normal = Case::from_toml(&with("integrator =", &field("dummy", "normal"))).unwrap();
-    assert_eq!(normal.sph.wall_pressure_force, WallPressureForce::Normal);
-    assert_eq!(Case::from_toml(&normal.to_toml()).unwrap(), normal);
+    let smooth = Case::from_toml(&with("integrator =", &field("dummy", "smooth"))).unwrap();
+    assert_eq!(smooth.sph.wall_pressure_force, WallPressureForce::Smooth);
+    assert_eq!(Case::from_toml(&smooth.to_toml()).unwrap(), smooth);
     // "central" written out is the default: the same case, text and fingerprint.
     let central = Case::from_toml(&with("integrator =", &field("repulsive", "central"))).unwrap();
     let default = Case::from_toml(DEFAULT_CASE_TOML).unwrap();
     assert_eq!(central, default);
     assert_eq!(central.fingerprint(), default.fingerprint());
     assert!(!default.to_toml().contains("wall_pressure_force"));
-    assert_ne!(normal.fingerprint(), default.fingerprint());
+    assert_ne!(smooth.fingerprint(), default.fingerprint());
     for force in WallPressureForce::ALL {
         assert_eq!(force.name().parse::<WallPressureForce>(), Ok(force));
     }

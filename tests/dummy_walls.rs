@@ -74,14 +74,32 @@ fn a_still_layer_stays_at_rest_in_the_coarse_paper_tank() {
 
 #[test]
 fn a_column_one_metre_deep_stays_at_rest_between_dummy_walls() {
-    let case = deep_column(WallKind::Dummy, DEEP_SOUND_SPEED);
+    one_metre_column_at_rest(WallPressureForce::Central);
+}
+
+#[test]
+#[ignore = "fails (measured 2026-12-22): at rest (largest speed 0.0034 m/s, limit 0.063), but the bottom \
+            probe reads 10 078 Pa against ρ0 g d = 9 810 (+2.7%, bound 2%; central +0.25%); likely \
+            because along a side wall the difference form's terms of two mirror pairs add where the \
+            central term's cancel, so the side bands push on the column vertically"]
+fn with_the_smooth_wall_pressure_force_a_column_one_metre_deep_stays_at_rest() {
+    one_metre_column_at_rest(WallPressureForce::Smooth);
+}
+
+/// The 1 m column between dummy walls with `pressure_force`, settled and then held still for
+/// 1 s: the issue's bounds on the largest speed and on the bottom pressure.
+fn one_metre_column_at_rest(pressure_force: WallPressureForce) {
+    let mut case = deep_column(WallKind::Dummy, DEEP_SOUND_SPEED);
+    case.sph.wall_pressure_force = pressure_force;
     case.validate()
         .expect("the deep column is valid with dummy walls");
     let mut sim = Simulation::new(&case);
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
     let fastest = largest_speed_at_rest(&mut sim, 1.0);
     let limit = 0.02 * (GRAVITY * case.liquid.depth).sqrt();
-    eprintln!("1 m column, dummy walls: largest speed {fastest:.5} m/s, limit {limit:.5}");
+    eprintln!(
+        "1 m column, dummy walls, {pressure_force:?} pressure force: largest speed {fastest:.5} m/s, limit {limit:.5}"
+    );
     // 2% of √(g h): the issue's bound for a resting column.
     assert!(
         fastest < limit,
@@ -352,23 +370,23 @@ fn with_the_recommended_model_the_half_degree_heel_is_the_static_moment() {
 }
 
 /// The coarse paper tank at spacing `dp` with dummy walls whose pressure term acts along the band
-/// normal (`sph.wall_pressure_force = "normal"`), cubic spline, no diffusion.
-fn dummy_normal(dp: Real) -> Case {
+/// smooth (`sph.wall_pressure_force = "smooth"`), cubic spline, no diffusion.
+fn dummy_smooth(dp: Real) -> Case {
     let mut case = common::coarse_case();
     case.sph.walls = WallKind::Dummy;
-    case.sph.wall_pressure_force = WallPressureForce::Normal;
+    case.sph.wall_pressure_force = WallPressureForce::Smooth;
     case.sph.particle_spacing = dp;
     case.sph.boundary_spacing = dp;
     case
 }
 
 #[test]
-fn with_the_normal_wall_pressure_force_the_half_degree_heel_is_the_static_moment() {
+fn with_the_smooth_wall_pressure_force_the_half_degree_heel_is_the_static_moment() {
     // The issue's 2% at 0.5°, at dp = 2.5 mm as the ignored central-force test above (−7.5%
     // there): a smooth band lets the liquid slide to its level. ~2 min.
-    let (moment, expected) = common::heeled_moment_of(dummy_normal(0.0025), 0.5);
+    let (moment, expected) = common::heeled_moment_of(dummy_smooth(0.0025), 0.5);
     eprintln!(
-        "0.5° heel, normal wall pressure: {moment:.6} N·m/m against the exact {expected:.6} ({:+.3}%)",
+        "0.5° heel, smooth wall pressure: {moment:.6} N·m/m against the exact {expected:.6} ({:+.3}%)",
         100.0 * (moment / expected - 1.0)
     );
     assert!(
@@ -378,10 +396,10 @@ fn with_the_normal_wall_pressure_force_the_half_degree_heel_is_the_static_moment
 }
 
 #[test]
-fn with_the_normal_wall_pressure_force_the_angular_momentum_balance_closes() {
+fn with_the_smooth_wall_pressure_force_the_angular_momentum_balance_closes() {
     // The pressure term is not central then: the balance holds only if the loads take its
     // moment through the fluid particle, as the reaction of exactly the force it feels.
-    let (worst, largest_moment, _) = angular_momentum_balance(&dummy_normal(0.005));
+    let (worst, largest_moment, _) = angular_momentum_balance(&dummy_smooth(0.005));
     // 1% of the moment amplitude: the issue's bound.
     assert!(
         worst < 0.01 * largest_moment,

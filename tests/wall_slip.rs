@@ -249,7 +249,8 @@ fn the_stokes_reference_integrates_to_its_closed_form() {
             (2.48e-3 with ν = α h c_s/16; bound ±15%); free slip 9.2e-4, 0.37 × Stokes (bound 5%): \
             the free-slip wall drags the bottom rows (0.02 m/s in the bottom 2 cm at 0.1 s) through \
             the sideways part of the central pressure term (separated 2026-12-22: 0.37 with the wall \
-            pairs' Π off, 0.05 with the pressure term along the band normal; the other test)"]
+            pairs' Π off, 0.05 with the pressure term projected on the band normal; the smooth \
+            pressure force of the other test gives 0.059)"]
 fn with_central_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
     stokes_first_problem(WallPressureForce::Central);
 }
@@ -257,10 +258,10 @@ fn with_central_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
 #[test]
 #[ignore = "fails (measured 2026-12-22, dp = 5 mm) at t = 0.2 s: no slip 3.63e-3 m²/s, 1.465 × Stokes \
             (bound ±15%; 1.19 at 0.1 s: the no-slip layer thickens faster than ν = α h c_s/16 says, \
-            √2 × Stokes would be the all-pairs α h c_s/8); free slip 1.26e-4, 0.051 × Stokes (bound 5%), \
-            0.005 m/s uniform over the bottom 6 cm: the end walls' push, no longer a drag"]
-fn with_normal_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
-    stokes_first_problem(WallPressureForce::Normal);
+            √2 × Stokes would be the all-pairs α h c_s/8); free slip 1.47e-4, 0.059 × Stokes (bound 5%; \
+            0.37 with the central term)"]
+fn with_smooth_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
+    stokes_first_problem(WallPressureForce::Smooth);
 }
 
 /// Slides the layer with free slip and with no slip, both with `pressure_force`, and checks the

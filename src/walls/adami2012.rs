@@ -33,8 +33,8 @@
 //!   wall particle without fluid neighbours keeps v_w. The artificial viscosity is meant to
 //!   act on a slide along the wall as a kinematic viscosity; against Stokes' first problem
 //!   (`tests/wall_slip.rs`, ignored as failing) it drags too much: 1.53 times Stokes'
-//!   momentum, and free slip 0.37 times it, where it should give none. With the normal
-//!   pressure force (below) free slip gives 0.05 and no slip 1.47. The paper applies
+//!   momentum, and free slip 0.37 times it, where it should give none. With the smooth
+//!   pressure force (below) free slip gives 0.059 and no slip 1.47. The paper applies
 //!   eq. (23) to its physical viscous term; here it enters Monaghan's Π, the model's only
 //!   viscosity.
 //!
@@ -47,11 +47,16 @@
 //!   what dragged the free-slip layer above (0.37 of Stokes' momentum; 0.37 also with the
 //!   wall pairs' Π switched off). At 0.5° of roll it is the stick-slip that holds the
 //!   liquid back from its level (docs/fidelity.md).
-//! - `"normal"` (ours): the same pressure term projected on the wall particle's band normal
-//!   n_w, so the band pushes as a smooth face. The viscous term stays central. The pair force
-//!   is then not central, so its reaction on the tank is taken along the same line through
-//!   the fluid particle: the load's moment is the opposite of the walls' moment on the liquid
-//!   (`tests/dummy_walls.rs` checks the balance).
+//! - `"smooth"` (ours): along n_w the pair term as above; along the wall its difference
+//!   form, −m_w (p_w/ρ_w² − p_i/ρ_i²) ∇_t W_iw. The sum and difference forms differ along the
+//!   wall by −2 m_w (p_i/ρ_i²) Σ_w ∇_t W_iw, which is zero under a continuous wall and is
+//!   exactly the lattice's sideways push. So a uniform pressure pushes only along n_w, while
+//!   a pressure that varies along the wall still pushes there: on a side wall that is part
+//!   of the hydrostatic balance of the liquid beside it. (Projecting the whole pressure term
+//!   on n_w, tried first, lost that part: a 1 m column at rest reached 0.62 m/s in 1 s.) The
+//!   viscous term stays central. The pair force is then not central, so its reaction on the
+//!   tank is taken along the same line through the fluid particle: the load's moment is the
+//!   opposite of the walls' moment on the liquid (`tests/dummy_walls.rs` checks the balance).
 //!
 //! The continuity equation keeps the rigid v_w with either. The pair
 //! term stays central, so the balances below hold. The extrapolated pressure is floored at
@@ -127,11 +132,13 @@ pub enum WallPressureForce {
     /// climb out of them (module documentation).
     #[default]
     Central,
-    /// Along the wall particle's band normal n_w (ours): the same pressure term projected on
-    /// n_w, −m_w (p_i/ρ_i² + p_w/ρ_w²) (∇_i W_iw·n_w) n_w, so the band pushes as a smooth wall
-    /// face, with no sideways part; the viscous term stays along r_iw. Not central: its
-    /// reaction on the tank acts along the same line through the fluid particle.
-    Normal,
+    /// A smooth band (ours): along the wall particle's band normal n_w the pair term as Adami et
+    /// al. have it, and along the wall the difference form, −m_w (p_w/ρ_w² − p_i/ρ_i²) ∇_t W_iw
+    /// (∇_t W the gradient's part along the wall). A uniform pressure then pushes only along
+    /// n_w, so the lattice has no hollows, while a pressure that varies along the wall (a side
+    /// wall's hydrostatics) still acts there. The viscous term stays along r_iw. Not central:
+    /// its reaction on the tank acts along the same line through the fluid particle.
+    Smooth,
 }
 
 impl WallPressureForce {
@@ -139,7 +146,7 @@ impl WallPressureForce {
     pub fn name(self) -> &'static str {
         match self {
             WallPressureForce::Central => "central",
-            WallPressureForce::Normal => "normal",
+            WallPressureForce::Smooth => "smooth",
         }
     }
 
@@ -149,7 +156,7 @@ impl WallPressureForce {
     }
 
     /// Every choice, in the order the docs list them.
-    pub const ALL: [WallPressureForce; 2] = [WallPressureForce::Central, WallPressureForce::Normal];
+    pub const ALL: [WallPressureForce; 2] = [WallPressureForce::Central, WallPressureForce::Smooth];
 }
 
 impl std::str::FromStr for WallPressureForce {
@@ -159,9 +166,9 @@ impl std::str::FromStr for WallPressureForce {
     fn from_str(text: &str) -> Result<Self, String> {
         match text {
             "central" => Ok(WallPressureForce::Central),
-            "normal" => Ok(WallPressureForce::Normal),
+            "smooth" => Ok(WallPressureForce::Smooth),
             other => Err(format!(
-                "unknown wall pressure force `{other}`: central or normal"
+                "unknown wall pressure force `{other}`: central or smooth"
             )),
         }
     }
@@ -306,11 +313,11 @@ impl DummyWalls {
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]))
     }
 
-    /// The pair term of `pair` as its pressure and viscous parts, for the normal pressure force:
-    /// the acceleration of i is −pressure·((x_i − x_a)·n_a) n_a − viscous·(x_i − x_a). Returns the
-    /// two coefficients and the distance vector; zero beyond 2h.
+    /// The pair term of `pair` in parts, for the smooth pressure force: m_w (P_i + P_w) ∇W, m_w
+    /// (P_w − P_i) ∇W and m_w Π ∇W as coefficients of x_i − x_a (P = p/ρ²), and the distance
+    /// vector; zero beyond 2h.
     #[inline]
-    fn pair_parts(&self, a: usize, i: &FluidPoint) -> (Real, Real, Real, Real) {
+    fn pair_parts(&self, a: usize, i: &FluidPoint) -> ([Real; 3], Real, Real) {
         let b = &self.particles;
         let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
         let r2 = dx * dx + dy * dy;
@@ -318,24 +325,28 @@ impl DummyWalls {
         let pi = self.viscous_pi(a, i, dx, dy, r2);
         let scale = self.mass * grad;
         (
-            scale * (i.pressure_term + self.pressure_term[a]),
-            scale * pi,
+            [
+                scale * (i.pressure_term + self.pressure_term[a]),
+                scale * (self.pressure_term[a] - i.pressure_term),
+                scale * pi,
+            ],
             dx,
             dy,
         )
     }
 
-    /// The acceleration of fluid particle `i` by wall particle a with the normal pressure force
-    /// (`WallPressureForce::Normal`), and the distance vector x_i − x_a.
+    /// The acceleration of fluid particle `i` by wall particle a with the smooth pressure force
+    /// (`WallPressureForce::Smooth`), and the distance vector x_i − x_a.
     #[inline]
-    fn normal_pair(&self, a: usize, i: &FluidPoint) -> ([Real; 2], Real, Real) {
-        let (pressure, viscous, dx, dy) = self.pair_parts(a, i);
+    fn smooth_pair(&self, a: usize, i: &FluidPoint) -> ([Real; 2], Real, Real) {
+        let ([sum, difference, viscous], dx, dy) = self.pair_parts(a, i);
         let (nx, ny) = (self.particles.nx[a], self.particles.ny[a]);
-        let along_normal = pressure * (dx * nx + dy * ny);
+        let normal = dx * nx + dy * ny;
+        let (tx, ty) = (dx - normal * nx, dy - normal * ny);
         (
             [
-                -(along_normal * nx + viscous * dx),
-                -(along_normal * ny + viscous * dy),
+                -(sum * normal * nx + difference * tx + viscous * dx),
+                -(sum * normal * ny + difference * ty + viscous * dy),
             ],
             dx,
             dy,
@@ -622,11 +633,11 @@ impl WallModel for DummyWalls {
         let (mut ax, mut ay) = (out.ax, out.ay);
         let mut reaction = BoundaryReaction::default();
         let mut nearest_wall = Real::INFINITY;
-        let normal = self.pressure_force == WallPressureForce::Normal;
+        let smooth = self.pressure_force == WallPressureForce::Smooth;
         for &a in self.pairs.of(i) {
             let a = a as usize;
-            if normal {
-                let ([gx, gy], dx, dy) = self.normal_pair(a, &point);
+            if smooth {
+                let ([gx, gy], dx, dy) = self.smooth_pair(a, &point);
                 if gx == 0.0 && gy == 0.0 {
                     continue;
                 }
@@ -708,8 +719,8 @@ impl WallModel for DummyWalls {
             };
             for &a in self.pairs.of(i) {
                 let a = a as usize;
-                if self.pressure_force == WallPressureForce::Normal {
-                    let ([gx, gy], _, _) = self.normal_pair(a, &point);
+                if self.pressure_force == WallPressureForce::Smooth {
+                    let ([gx, gy], _, _) = self.smooth_pair(a, &point);
                     forces[a][0] -= f.mass[i] * gx;
                     forces[a][1] -= f.mass[i] * gy;
                     continue;
