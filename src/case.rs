@@ -194,7 +194,7 @@ pub struct SphSection {
     /// existing cases keep their text and fingerprint.
     #[serde(default, skip_serializing_if = "WallSlip::is_free")]
     pub wall_slip: WallSlip,
-    /// The direction of the dummy walls' pressure term (see `WallPressureForce`): `"central"`
+    /// The form of the dummy walls' pressure term (see `WallPressureForce`): `"central"`
     /// (the default: along the pair's line, Adami, Hu & Adams 2012 eq. 5) or `"smooth"` (ours:
     /// along the wall the difference form of the pair term, so that a uniform pressure pushes
     /// only along the wall's normal, without the sideways pull of the band's lattice that makes
@@ -844,7 +844,7 @@ impl Case {
                     return Err(CaseError::Invalid {
                         field: "sph.wall_pressure_force",
                         value: format!("\"{}\"", s.wall_pressure_force.name()),
-                        allowed: "must be \"central\" with sph.walls = \"repulsive\": it chooses the direction of the dummy walls' pressure term, and the repulsive walls push along their normal already; use sph.walls = \"dummy\"".into(),
+                        allowed: "must be \"central\" with sph.walls = \"repulsive\": it chooses the form of the dummy walls' pressure term, and the repulsive walls push along their normal only; use sph.walls = \"dummy\"".into(),
                     });
                 }
                 self.validate_repulsive_load()?

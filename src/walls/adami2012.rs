@@ -38,7 +38,7 @@
 //!   eq. (23) to its physical viscous term; here it enters Monaghan's Π, the model's only
 //!   viscosity.
 //!
-//! The direction of the pressure term is chosen by `sph.wall_pressure_force`:
+//! The form of the pressure term is chosen by `sph.wall_pressure_force`:
 //!
 //! - `"central"` (the default): along r_iw, as in Adami et al.'s eq. (5). The band is a
 //!   lattice, so for a particle that is not straight above a wall particle this term has a
@@ -122,7 +122,7 @@ impl RigidMotion {
     }
 }
 
-/// The direction of a wall particle's pressure term on a fluid particle (`sph.wall_pressure_force`).
+/// How a wall particle's pressure term acts on a fluid particle (`sph.wall_pressure_force`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallPressureForce {
@@ -191,7 +191,7 @@ pub struct DummyWalls {
     pressure_term: Vec<Real>,
     /// The slip condition of the viscous term (`sph.wall_slip`).
     slip: WallSlip,
-    /// The direction of the pair's pressure term (`sph.wall_pressure_force`).
+    /// The form of the pair's pressure term (`sph.wall_pressure_force`).
     pressure_force: WallPressureForce,
     /// Each wall particle's velocity in the viscous term with no slip, ṽ_w = 2 v_w − v̂_w
     /// (eq. 23), x (m/s); v_w where the particle has no fluid neighbour. Unused with free slip.
@@ -221,7 +221,7 @@ pub struct DummyWalls {
 impl DummyWalls {
     /// The dummy walls of `setup`'s tank as drawn (the wall rectangle is not used: the band lies
     /// behind the drawn walls), with the fluid's kernel, equation of state and viscosity, and the
-    /// slip condition `slip` of the viscous term and the direction `pressure_force` of the
+    /// slip condition `slip` of the viscous term and the form `pressure_force` of the
     /// pressure term.
     pub fn for_tank(
         setup: &WallSetup,
