@@ -308,8 +308,8 @@ impl std::str::FromStr for WallKind {
     }
 }
 
+pub use crate::sph::rates::WallPressureForce;
 pub use crate::sph::viscosity::WallSlip;
-pub use crate::walls::adami2012::WallPressureForce;
 
 /// How the particles are advanced in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]

@@ -93,7 +93,6 @@ use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::sph::shifting::ShiftSums;
 use crate::sph::viscosity::{ArtificialViscosity, WallSlip};
 use crate::{Real, GRAVITY};
-use serde::{Deserialize, Serialize};
 
 /// The rigid motion of the tank at the current placement, for the wall velocities and the
 /// acceleration of eq. (27).
@@ -122,57 +121,7 @@ impl RigidMotion {
     }
 }
 
-/// How a wall particle's pressure term acts on a fluid particle (`sph.wall_pressure_force`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum WallPressureForce {
-    /// Along the pair's line r_iw, as Adami et al. 2012 have it (eq. 5 with the wall particles as
-    /// neighbours): a central force. The band's lattice then pushes a particle sideways as well,
-    /// towards the hollows between wall particles, and a liquid sliding along the wall has to
-    /// climb out of them (module documentation).
-    #[default]
-    Central,
-    /// A smooth band (ours): along the wall particle's band normal n_w the pair term as Adami et
-    /// al. have it, and along the wall the difference form, −m_w (p_w/ρ_w² − p_i/ρ_i²) ∇_t W_iw
-    /// (∇_t W the gradient's part along the wall). A uniform pressure then pushes only along
-    /// n_w, so the lattice has no hollows, while a pressure that varies along the wall (a side
-    /// wall's hydrostatics) still acts there. The viscous term stays along r_iw. Not central:
-    /// its reaction on the tank acts along the same line through the fluid particle.
-    Smooth,
-}
-
-impl WallPressureForce {
-    /// The case-file spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            WallPressureForce::Central => "central",
-            WallPressureForce::Smooth => "smooth",
-        }
-    }
-
-    /// Whether this is the default, Adami et al.'s central pair term.
-    pub fn is_central(&self) -> bool {
-        *self == WallPressureForce::Central
-    }
-
-    /// Every choice, in the order the docs list them.
-    pub const ALL: [WallPressureForce; 2] = [WallPressureForce::Central, WallPressureForce::Smooth];
-}
-
-impl std::str::FromStr for WallPressureForce {
-    type Err = String;
-
-    /// The case-file spellings, for the command line.
-    fn from_str(text: &str) -> Result<Self, String> {
-        match text {
-            "central" => Ok(WallPressureForce::Central),
-            "smooth" => Ok(WallPressureForce::Smooth),
-            other => Err(format!(
-                "unknown wall pressure force `{other}`: central or smooth"
-            )),
-        }
-    }
-}
+pub use crate::sph::rates::WallPressureForce;
 
 /// Dummy wall particles after Adami et al. 2012 (see the module documentation).
 #[derive(Debug, Clone)]
