@@ -36,7 +36,9 @@ static READERS: std::sync::Mutex<()> = std::sync::Mutex::new(());
 fn sweeps() -> &'static Sweeps {
     static SWEEPS: OnceLock<Sweeps> = OnceLock::new();
     SWEEPS.get_or_init(|| {
-        let root = scratch("sweeps");
+        // One folder per process: a runner that starts each test in its own process
+        // (cargo nextest) runs this once per test, and the runs must not share a folder.
+        let root = scratch(&format!("sweeps-{}", std::process::id()));
         let base = common::small_case();
         let omega_1 = base.first_sloshing_frequency();
         let omegas: Vec<Real> = [0.1, 0.5, 1.0, 1.5].iter().map(|f| f * omega_1).collect();
