@@ -79,9 +79,10 @@ fn a_column_one_metre_deep_stays_at_rest_between_dummy_walls() {
 
 #[test]
 #[ignore = "fails (measured 2026-12-22): at rest (largest speed 0.0034 m/s, limit 0.063), but the bottom \
-            probe reads 10 078 Pa against ρ0 g d = 9 810 (+2.7%, bound 2%; central +0.25%); likely \
-            because along a side wall the difference form's terms of two mirror pairs add where the \
-            central term's cancel, so the side bands push on the column vertically"]
+            probe reads 10 078 Pa against ρ0 g d = 9 810 (+2.7%, bound 2%; central +0.25%). The side \
+            bands hold 4.7% of the column's weight (central: 0.3%), the interior bottom reads 2.6-3.6% \
+            high and the particles in the bottom corners float dp/4 up (docs/fidelity.md, \
+            \"The smooth band and the deep column\")"]
 fn with_the_smooth_wall_pressure_force_a_column_one_metre_deep_stays_at_rest() {
     one_metre_column_at_rest(WallPressureForce::Smooth);
 }
