@@ -3,7 +3,7 @@
 //! tenth of ω_1 it must be the quasi-static moment of the exact geometry, at 6° and at 0.5°.
 //! Both references are independent of the SPH: a modal sum and a clipped polygon.
 
-use slosh::case::{Case, WallKind};
+use slosh::case::{Case, WallKind, WallPressureForce};
 use slosh::run::{run_case, Silent};
 use slosh::Real;
 
@@ -104,4 +104,27 @@ fn at_a_tenth_of_omega_1_dummy_walls_with_wendland_give_the_quasi_static_moment(
     case.sph.kernel = slosh::sph::kernel::KernelShape::WendlandC2;
     case.sph.smoothing_ratio = None;
     check_quasi_static_of(&case);
+}
+
+/// The paper's tank at its resolution (dp = 2.8 mm, `cases/paper.toml`) between dummy walls
+/// with the smooth wall pressure force (`sph.wall_pressure_force = "smooth"`), cubic spline, no δ.
+fn smooth_band() -> Case {
+    let mut case = Case::paper();
+    case.sph.walls = WallKind::Dummy;
+    case.sph.wall_pressure_force = WallPressureForce::Smooth;
+    case.validate().unwrap();
+    case
+}
+
+#[test]
+#[ignore = "slow (~35 min on 2 cores at dp = 2.8 mm); passes: 0.964, 0.968 and 0.974 of linear theory, lags 3.7°, 0.0° and 1.4°, at 0.8, 1.4 and 2.0 rad/s, measured by `slosh sweep` with these windows; at 2.0 mm 0.968, 0.979, 0.978 (3.8°, −0.1°, 1.1°); at 5 mm it fails: 0.966, 0.971, 0.943 (3.6°, 0.8°, 2.2°)"]
+fn at_half_a_degree_below_resonance_the_smooth_band_follows_linear_theory() {
+    // The 5% and 5° below 0.8 ω_1.
+    common::check_half_degree_of(&smooth_band(), &[0.8, 1.4, 2.0]);
+}
+
+#[test]
+#[ignore = "fails at dp = 2.8 mm (~15 min): 0.990 of the quasi-static moment at 6° (bound 1%, lag 0.5°) but 0.976 at 0.5° (bound 2%, lag 1.0°); at 5 mm 0.981 at 6° and 0.982 at 0.5° (lags 1.0°, 0.8°; the central term 0.985 and 0.914)"]
+fn at_a_tenth_of_omega_1_the_smooth_band_gives_the_quasi_static_moment() {
+    check_quasi_static_of(&smooth_band());
 }
