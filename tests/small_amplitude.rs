@@ -117,7 +117,7 @@ fn smooth_band() -> Case {
 }
 
 #[test]
-#[ignore = "slow (~35 min on 2 cores at dp = 2.8 mm); passes: 0.964, 0.968 and 0.974 of linear theory, lags 3.7°, 0.0° and 1.4°, at 0.8, 1.4 and 2.0 rad/s, measured by `slosh sweep` with these windows; at 2.0 mm 0.968, 0.979, 0.978 (3.8°, −0.1°, 1.1°); at 5 mm it fails: 0.966, 0.971, 0.943 (3.6°, 0.8°, 2.2°)"]
+#[ignore = "slow (7 min on 2 cores at dp = 2.8 mm, left out of CI to keep it near 15 min); passes: 0.964, 0.968 and 0.974 of linear theory, lags 3.7°, 0.0° and 1.4°, at 0.8, 1.4 and 2.0 rad/s (measured 2026-12-22); at 2.0 mm 0.968, 0.979, 0.978 (3.8°, −0.1°, 1.1°); at 5 mm it fails: 0.966, 0.971, 0.943 (3.6°, 0.8°, 2.2°)"]
 fn at_half_a_degree_below_resonance_the_smooth_band_follows_linear_theory() {
     // The 5% and 5° below 0.8 ω_1.
     common::check_half_degree_of(&smooth_band(), &[0.8, 1.4, 2.0]);
