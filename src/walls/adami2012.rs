@@ -58,8 +58,9 @@
 //!   tank is taken along the same line through the fluid particle: the load's moment is the
 //!   opposite of the walls' moment on the liquid (`tests/dummy_walls.rs` checks the balance).
 //!
-//! The continuity equation keeps the rigid v_w with either. The pair
-//! term stays central, so the balances below hold. The extrapolated pressure is floored at
+//! The continuity equation keeps the rigid v_w with either slip condition, and Π stays a
+//! scalar on r_iw, so the balances below hold (with the smooth pressure force, through the
+//! moment taken at the fluid particle). The extrapolated pressure is floored at
 //! zero (a departure from eq. 27: where the free surface meets a wall it can turn negative, and
 //! a wall in tension pulls the contact line's particles into its band: they left the tank
 //! through the side wall within 10 s of a 0.5° heel). The fluid particle's own pressure is not
@@ -227,11 +228,7 @@ impl DummyWalls {
     /// Returns the coefficient and the distance vector; zero beyond 2h.
     #[inline]
     fn pair(&self, a: usize, i: &FluidPoint) -> (Real, Real, Real) {
-        let b = &self.particles;
-        let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
-        let r2 = dx * dx + dy * dy;
-        let grad = self.gradients.at(r2);
-        let pi = self.viscous_pi(a, i, dx, dy, r2);
+        let (dx, dy, grad, pi) = self.pair_geometry(a, i);
         // Eq. (5) as Adami et al. have it: a fluid particle in tension is pulled by the wall
         // (flooring this pair term cost 8.6% of the 0.5° moment at 2.0 rad/s; module doc).
         (
@@ -262,33 +259,29 @@ impl DummyWalls {
             .pi(v_dot_r, r2, 0.5 * (i.density + self.density[a]))
     }
 
-    /// The pair term of `pair` in parts, for the smooth pressure force: m_w (P_i + P_w) ∇W, m_w
-    /// (P_w − P_i) ∇W and m_w Π ∇W as coefficients of x_i − x_a (P = p/ρ²), and the distance
-    /// vector; zero beyond 2h.
+    /// The distance vector x_i − x_a, the kernel gradient factor (zero beyond 2h) and Π_iw of
+    /// the pair of wall particle a and fluid particle `i`: what `pair` and `smooth_pair` share.
     #[inline]
-    fn pair_parts(&self, a: usize, i: &FluidPoint) -> ([Real; 3], Real, Real) {
+    fn pair_geometry(&self, a: usize, i: &FluidPoint) -> (Real, Real, Real, Real) {
         let b = &self.particles;
         let (dx, dy) = (i.x - b.x[a], i.y - b.y[a]);
         let r2 = dx * dx + dy * dy;
         let grad = self.gradients.at(r2);
         let pi = self.viscous_pi(a, i, dx, dy, r2);
-        let scale = self.mass * grad;
-        (
-            [
-                scale * (i.pressure_term + self.pressure_term[a]),
-                scale * (self.pressure_term[a] - i.pressure_term),
-                scale * pi,
-            ],
-            dx,
-            dy,
-        )
+        (dx, dy, grad, pi)
     }
 
     /// The acceleration of fluid particle `i` by wall particle a with the smooth pressure force
     /// (`WallPressureForce::Smooth`), and the distance vector x_i − x_a.
     #[inline]
     fn smooth_pair(&self, a: usize, i: &FluidPoint) -> ([Real; 2], Real, Real) {
-        let ([sum, difference, viscous], dx, dy) = self.pair_parts(a, i);
+        let (dx, dy, grad, pi) = self.pair_geometry(a, i);
+        // m_w (P_i + P_w) ∇W, m_w (P_w − P_i) ∇W and m_w Π ∇W as coefficients of x_i − x_a
+        // (P = p/ρ²).
+        let scale = self.mass * grad;
+        let sum = scale * (i.pressure_term + self.pressure_term[a]);
+        let difference = scale * (self.pressure_term[a] - i.pressure_term);
+        let viscous = scale * pi;
         let (nx, ny) = (self.particles.nx[a], self.particles.ny[a]);
         let normal = dx * nx + dy * ny;
         let (tx, ty) = (dx - normal * nx, dy - normal * ny);
@@ -656,6 +649,7 @@ impl WallModel for DummyWalls {
             return forces;
         }
         let f = fluid;
+        let smooth = self.pressure_force == WallPressureForce::Smooth;
         for i in 0..f.len() {
             let rho_i = f.density[i];
             let point = FluidPoint {
@@ -668,7 +662,7 @@ impl WallModel for DummyWalls {
             };
             for &a in self.pairs.of(i) {
                 let a = a as usize;
-                if self.pressure_force == WallPressureForce::Smooth {
+                if smooth {
                     let ([gx, gy], _, _) = self.smooth_pair(a, &point);
                     forces[a][0] -= f.mass[i] * gx;
                     forces[a][1] -= f.mass[i] * gy;
