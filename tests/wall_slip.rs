@@ -27,6 +27,14 @@
 //! is linear in the wall's history, u(y, t) = ∫ U'(s) erfc(y / (2√(ν(t − s)))) ds, and the
 //! momentum it gives the liquid per unit wall length is ρ ∫ u dy = ρ ∫ U'(s) 2√(ν(t − s)/π) ds
 //! (2 U √(ν t / π) for an impulsive start).
+//!
+//! Measured 2026-12-22 at t = 0.2 s, dp = 5 mm (`docs/fidelity.md`, "No slip and the kernel"):
+//! with the cubic spline at h = 1.3 dp the no-slip momentum does not scale with the viscosity.
+//! α = 0.2, 0.4 and 0.8 give 1.69, 1.47 and 1.27 times Stokes' (smooth pressure force), the ratio
+//! grows with time (1.19 at 0.1 s), and at dp = 2.5 mm it is 1.69 at α = 0.4; the particles keep
+//! their lattice rows. So part of the momentum crosses the layer by something other than Π: the
+//! cubic spline's square lattice carries shear. With Wendland C2 at h = 1.6 dp the same slides
+//! give 0.99, 0.96 and 0.95 times Stokes' at the three α, and 1.00 at dp = 2.5 mm.
 
 mod common;
 
@@ -34,6 +42,7 @@ use slosh::case::{Case, WallKind, WallPressureForce, WallSlip};
 use slosh::motion::{MotionTable, TankMotion};
 use slosh::run::{settle, Silent};
 use slosh::solver::Simulation;
+use slosh::sph::kernel::KernelShape;
 use slosh::{Real, GRAVITY};
 use std::f64::consts::PI;
 
@@ -57,11 +66,28 @@ const COMPARISON_TIME: Real = 0.2;
 /// same mean off Stokes' profile.
 const FAR_FIELD: Real = 2.0 / 3.0;
 
-/// A long shallow tank with dummy walls of slip `slip` and pressure force `pressure_force`: B = 1.2 m, a layer d = 0.15 m deep, dp =
-/// 5 mm (240 × 30 particles), c_s = 20 m/s (10·√(2 g d) = 17 m/s, rounded up), and α = 0.4:
-/// ν = α h c_s / 16 = 3.25e-3 m²/s, large enough that the Stokes layer spans 12 dp by the
-/// comparison.
-fn sliding_layer(slip: WallSlip, pressure_force: WallPressureForce) -> Case {
+/// The SPH model of a slide: the dummy walls' pressure force and the kernel (with h/dp).
+#[derive(Debug, Clone, Copy)]
+struct Model {
+    pressure_force: WallPressureForce,
+    kernel: KernelShape,
+    smoothing_ratio: Real,
+}
+
+/// The cubic spline at the paper's h = 1.3 dp with the wall pressure force `pressure_force`.
+fn cubic(pressure_force: WallPressureForce) -> Model {
+    Model {
+        pressure_force,
+        kernel: KernelShape::CubicSpline,
+        smoothing_ratio: 1.3,
+    }
+}
+
+/// A long shallow tank with dummy walls of slip `slip` and `model`: B = 1.2 m, a layer d =
+/// 0.15 m deep, dp = 5 mm (240 × 30 particles), c_s = 20 m/s (10·√(2 g d) = 17 m/s, rounded
+/// up), and α = 0.4: ν = α h c_s / 16 = 3.25e-3 m²/s at h = 1.3 dp, large enough that the Stokes
+/// layer spans 12 dp by the comparison.
+fn sliding_layer(slip: WallSlip, model: Model) -> Case {
     let mut case = common::coarse_case();
     case.tank.breadth = 1.2;
     case.tank.height = 0.25;
@@ -72,7 +98,9 @@ fn sliding_layer(slip: WallSlip, pressure_force: WallPressureForce) -> Case {
     case.sph.viscosity_alpha = 0.4;
     case.sph.walls = WallKind::Dummy;
     case.sph.wall_slip = slip;
-    case.sph.wall_pressure_force = pressure_force;
+    case.sph.wall_pressure_force = model.pressure_force;
+    case.sph.kernel = model.kernel;
+    case.sph.smoothing_ratio = Some(model.smoothing_ratio);
     case.motion.roll_amplitude_deg = 0.0;
     case.run.settling_time = 0.5;
     case.validate().expect("the sliding layer is valid");
@@ -187,14 +215,11 @@ fn middle_momentum(sim: &Simulation, case: &Case) -> Real {
     momentum / (case.liquid.density * third) - far_field * case.liquid.depth
 }
 
-/// Settles the layer (`slip`, `pressure_force`), slides the tank, and returns ∫ u dy in the middle third against the
-/// Stokes reference at the sample times (s), less its value when the slide starts.
-fn slide(
-    slip: WallSlip,
-    pressure_force: WallPressureForce,
-    times: &[Real],
-) -> Vec<(Real, Real, Real)> {
-    let case = sliding_layer(slip, pressure_force);
+/// Settles the layer (`slip`, `model`), slides the tank, and returns ∫ u dy in the middle
+/// third against the Stokes reference at the sample times (s), less its value when the slide
+/// starts.
+fn slide(slip: WallSlip, model: Model, times: &[Real]) -> Vec<(Real, Real, Real)> {
+    let case = sliding_layer(slip, model);
     let nu = artificial_kinematic_viscosity(&case);
     let mut sim = Simulation::new(&case);
     settle(&mut sim, 1.0, &mut Silent).expect("settling runs");
@@ -213,7 +238,7 @@ fn slide(
         let measured = middle_momentum(&sim, &case) - initial;
         let reference = stokes_momentum(nu, sim.time(), case.liquid.depth);
         eprintln!(
-            "{slip:?}, {pressure_force:?} pressure force: t = {:.3} s, ∫u dy = {measured:.4e} m²/s, Stokes {reference:.4e} (ratio {:.3})",
+            "{slip:?}, {model:?}: t = {:.3} s, ∫u dy = {measured:.4e} m²/s, Stokes {reference:.4e} (ratio {:.3})",
             sim.time(),
             measured / reference
         );
@@ -250,27 +275,40 @@ fn the_stokes_reference_integrates_to_its_closed_form() {
             the free-slip wall drags the bottom rows (0.02 m/s in the bottom 2 cm at 0.1 s) through \
             the sideways part of the central pressure term (separated 2026-12-22: 0.37 with the wall \
             pairs' Π off, 0.05 with the pressure term projected on the band normal; the smooth \
-            pressure force of the other test gives 0.059)"]
+            pressure force of the other test gives 0.059); the no-slip excess is the cubic spline's \
+            (module doc; Wendland C2 passes below)"]
 fn with_central_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
-    stokes_first_problem(WallPressureForce::Central);
+    stokes_first_problem(cubic(WallPressureForce::Central));
 }
 
 #[test]
 #[ignore = "fails (measured 2026-12-22, dp = 5 mm) at t = 0.2 s: no slip 3.63e-3 m²/s, 1.465 × Stokes \
             (bound ±15%; 1.19 at 0.1 s: the no-slip layer thickens faster than ν = α h c_s/16 says, \
             √2 × Stokes would be the all-pairs α h c_s/8); free slip 1.47e-4, 0.059 × Stokes (bound 5%; \
-            0.37 with the central term)"]
+            0.37 with the central term); the no-slip excess does not scale with α (1.69, 1.47, 1.27 × Stokes \
+            at α = 0.2, 0.4, 0.8) and is gone with Wendland C2 (module doc)"]
 fn with_smooth_wall_pressure_no_slip_drags_as_stokes_and_free_slip_does_not() {
-    stokes_first_problem(WallPressureForce::Smooth);
+    stokes_first_problem(cubic(WallPressureForce::Smooth));
 }
 
-/// Slides the layer with free slip and with no slip, both with `pressure_force`, and checks the
-/// no-slip momentum against Stokes' first problem and the free-slip one against none.
-fn stokes_first_problem(pressure_force: WallPressureForce) {
+/// The recommended model's kernel (Wendland C2 at h = 1.6 dp) with Adami et al.'s central pair
+/// term: the same slides and the same bounds as the cubic spline's tests above.
+#[test]
+fn with_wendland_no_slip_drags_as_stokes_and_free_slip_does_not() {
+    stokes_first_problem(Model {
+        pressure_force: WallPressureForce::Central,
+        kernel: KernelShape::WendlandC2,
+        smoothing_ratio: 1.6,
+    });
+}
+
+/// Slides the layer with free slip and with no slip, both with `model`, and checks the no-slip
+/// momentum against Stokes' first problem and the free-slip one against none.
+fn stokes_first_problem(model: Model) {
     assert!(COMPARISON_TIME * (GRAVITY * 0.15).sqrt() < 0.4);
     let times = [0.1, COMPARISON_TIME];
-    let free = slide(WallSlip::Free, pressure_force, &times);
-    let no_slip = slide(WallSlip::NoSlip, pressure_force, &times);
+    let free = slide(WallSlip::Free, model, &times);
+    let no_slip = slide(WallSlip::NoSlip, model, &times);
     let (_, free_momentum, reference) = free[free.len() - 1];
     let (_, no_slip_momentum, _) = no_slip[no_slip.len() - 1];
     // Bounds set before the run: 15% on the no-slip momentum, for ν's continuum derivation at a

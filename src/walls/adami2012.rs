@@ -31,10 +31,12 @@
 //!   in the same pass as eq. 27's), so that the velocity extrapolated into the wall is the
 //!   fluid's mirrored about v_w and the liquid's relative velocity vanishes at the wall face. A
 //!   wall particle without fluid neighbours keeps v_w. The artificial viscosity is meant to
-//!   act on a slide along the wall as a kinematic viscosity; against Stokes' first problem
-//!   (`tests/wall_slip.rs`, ignored as failing) it drags too much: 1.53 times Stokes'
-//!   momentum, and free slip 0.37 times it, where it should give none. With the smooth
-//!   pressure force (below) free slip gives 0.059 and no slip 1.47. The paper applies
+//!   act on a slide along the wall as a kinematic viscosity. Against Stokes' first problem
+//!   (`tests/wall_slip.rs`) with the cubic spline it drags too much: 1.53 times Stokes'
+//!   momentum, and free slip 0.37 times it, where it should give none (ignored as failing;
+//!   with the smooth pressure force below 1.47 and 0.059). The excess is the cubic spline's
+//!   lattice, not this wall: with Wendland C2 at h = 1.6 dp it gives 0.95 and 0.042, within
+//!   the bounds. The paper applies
 //!   eq. (23) to its physical viscous term; here it enters Monaghan's Π, the model's only
 //!   viscosity.
 //!
