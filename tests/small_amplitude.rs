@@ -106,6 +106,22 @@ fn at_a_tenth_of_omega_1_dummy_walls_with_wendland_give_the_quasi_static_moment(
     check_quasi_static_of(&case);
 }
 
+/// The recommended small-angle model (`cases/paper_dummy_wendland.toml`: dummy walls, Wendland
+/// C2 at h = 1.6 dp, δ = 0.1) at `particle_spacing` (m).
+fn recommended_model(particle_spacing: Real) -> Case {
+    let mut case = Case::from_toml(include_str!("../cases/paper_dummy_wendland.toml"))
+        .expect("the recommended model's case parses");
+    case.sph.particle_spacing = particle_spacing;
+    case.validate().unwrap();
+    case
+}
+
+#[test]
+#[ignore = "fails at dp = 5 mm (measured 2026-12-22, 12 min beside another job): 0.974 of the quasi-static moment at 6° (bound 1%, lag 0.4°) and 0.956 at 0.5° (bound 2%, lag 3.3°); the Wendland C2 h = 2 dp model without δ gives 0.966 and 0.957"]
+fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_5_mm() {
+    check_quasi_static_of(&recommended_model(0.005));
+}
+
 /// The paper's tank at its resolution (dp = 2.8 mm, `cases/paper.toml`) between dummy walls
 /// with the smooth wall pressure force (`sph.wall_pressure_force = "smooth"`), cubic spline, no δ.
 fn smooth_band() -> Case {
