@@ -1,0 +1,65 @@
+//! How stiff the settled particle lattice is in shear, for each kernel: the shear modulus G of a
+//! square lattice of spacing dp under a uniform pressure p, from the Delorme paper's momentum
+//! equation (eq. 5) alone.
+//!
+//! Particles of mass ρ0 dp² on a square lattice, all at pressure p and density ρ0, displaced
+//! along x by u(y) = ½ κ y² (a shear that varies with depth, as in a Stokes layer). Eq. (5)
+//! gives the particle at the origin a_x = −(2p/ρ0) dp² Σ_j (dW/dr)/r (x_i − x_j). A continuum
+//! under a uniform pressure feels no force from a shear that keeps its area (∫∇W = 0 over any
+//! displaced uniform distribution), so any a_x is the lattice's; read as an elastic solid's
+//! ρ0 a_x = G ∂²u/∂y² = G κ, it is a shear modulus G = ρ0 a_x / κ, proportional to p. A
+//! positive G resists the shear like a solid and carries momentum across the layer as a shear
+//! wave of speed √(G/ρ0), which no viscosity accounts for (`tests/wall_slip.rs`, the cubic
+//! spline's no-slip excess).
+//!
+//! `cargo run --release --example lattice_shear`
+
+use slosh::sph::kernel::{Kernel, KernelShape};
+use slosh::{Real, GRAVITY};
+
+/// G/p of the square lattice of spacing `dp` for `kernel`, at curvature `curvature` (1/m).
+fn shear_modulus_over_pressure(kernel: &Kernel, dp: Real, curvature: Real) -> Real {
+    let reach = (kernel.support_radius() / dp).ceil() as i64 + 2;
+    let mut sum = 0.0;
+    for jx in -reach..=reach {
+        for jy in -reach..=reach {
+            if jx == 0 && jy == 0 {
+                continue;
+            }
+            let y = jy as Real * dp;
+            let x = jx as Real * dp + 0.5 * curvature * y * y;
+            // x_i − x_j, y_i − y_j with particle i at the origin (u(0) = 0).
+            let (dx, dy) = (-x, -y);
+            let r = (dx * dx + dy * dy).sqrt();
+            sum += kernel.derivative_over_distance(r) * dx;
+        }
+    }
+    // a_x = −(2p/ρ0) dp² Σ, G = ρ0 a_x / κ.
+    -2.0 * dp * dp * sum / curvature
+}
+
+fn main() {
+    let dp = 0.005;
+    // The sliding layer of tests/wall_slip.rs: 15 cm deep, so p = ρ0 g d/2 at mid-depth.
+    let mid_depth_pressure_head = GRAVITY * 0.15 / 2.0;
+    println!("kernel, h/dp: G/p at κ dp = 1e-3, 1e-4 (linear if equal); shear-wave speed at mid-depth of a 15 cm layer");
+    let ratios = [1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.2, 2.5];
+    let shapes = [KernelShape::CubicSpline, KernelShape::WendlandC2];
+    for (shape, ratio) in shapes
+        .into_iter()
+        .flat_map(|shape| ratios.map(|ratio| (shape, ratio)))
+    {
+        let kernel = Kernel::new(shape, ratio * dp);
+        let coarse = shear_modulus_over_pressure(&kernel, dp, 1e-3 / dp);
+        let fine = shear_modulus_over_pressure(&kernel, dp, 1e-4 / dp);
+        let speed = if fine > 0.0 {
+            format!("{:.3} m/s", (fine * mid_depth_pressure_head).sqrt())
+        } else {
+            "none (G ≤ 0)".into()
+        };
+        println!(
+            "{}, {ratio}: G/p = {coarse:.5}, {fine:.5}; {speed}",
+            shape.name()
+        );
+    }
+}
