@@ -17,8 +17,12 @@
 use slosh::sph::kernel::{Kernel, KernelShape};
 use slosh::{Real, GRAVITY};
 
-/// G/p of the square lattice of spacing `dp` for `kernel`, at curvature `curvature` (1/m).
-fn shear_modulus_over_pressure(kernel: &Kernel, dp: Real, curvature: Real) -> Real {
+/// G/p of the square lattice of spacing `dp` for `kernel`, at curvature `curvature` (1/m), for
+/// a shear along the unit vector (cos φ, sin φ) that varies across it, φ = `angle` (0: the
+/// rows slide along x; π/4: along the lattice's diagonal). A square lattice has two shear
+/// moduli, one for each of these (c44 and (c11 − c12)/2 of a cubic crystal).
+fn shear_modulus_over_pressure(kernel: &Kernel, dp: Real, curvature: Real, angle: Real) -> Real {
+    let (along, across) = ([angle.cos(), angle.sin()], [-angle.sin(), angle.cos()]);
     let reach = (kernel.support_radius() / dp).ceil() as i64 + 2;
     let mut sum = 0.0;
     for jx in -reach..=reach {
@@ -26,15 +30,19 @@ fn shear_modulus_over_pressure(kernel: &Kernel, dp: Real, curvature: Real) -> Re
             if jx == 0 && jy == 0 {
                 continue;
             }
-            let y = jy as Real * dp;
-            let x = jx as Real * dp + 0.5 * curvature * y * y;
-            // x_i − x_j, y_i − y_j with particle i at the origin (u(0) = 0).
+            let (x0, y0) = (jx as Real * dp, jy as Real * dp);
+            // Displaced by ½ κ s² along `along`, s the distance across the shear.
+            let s = x0 * across[0] + y0 * across[1];
+            let shift = 0.5 * curvature * s * s;
+            let (x, y) = (x0 + shift * along[0], y0 + shift * along[1]);
+            // x_i − x_j with particle i at the origin (not displaced).
             let (dx, dy) = (-x, -y);
             let r = (dx * dx + dy * dy).sqrt();
-            sum += kernel.derivative_over_distance(r) * dx;
+            let factor = kernel.derivative_over_distance(r);
+            sum += factor * (dx * along[0] + dy * along[1]);
         }
     }
-    // a_x = −(2p/ρ0) dp² Σ, G = ρ0 a_x / κ.
+    // a = −(2p/ρ0) dp² Σ along the shear, G = ρ0 a / κ.
     -2.0 * dp * dp * sum / curvature
 }
 
@@ -50,15 +58,17 @@ fn main() {
         .flat_map(|shape| ratios.map(|ratio| (shape, ratio)))
     {
         let kernel = Kernel::new(shape, ratio * dp);
-        let coarse = shear_modulus_over_pressure(&kernel, dp, 1e-3 / dp);
-        let fine = shear_modulus_over_pressure(&kernel, dp, 1e-4 / dp);
+        let coarse = shear_modulus_over_pressure(&kernel, dp, 1e-3 / dp, 0.0);
+        let fine = shear_modulus_over_pressure(&kernel, dp, 1e-4 / dp, 0.0);
+        let diagonal =
+            shear_modulus_over_pressure(&kernel, dp, 1e-4 / dp, std::f64::consts::FRAC_PI_4);
         let speed = if fine > 0.0 {
             format!("{:.3} m/s", (fine * mid_depth_pressure_head).sqrt())
         } else {
             "none (G ≤ 0)".into()
         };
         println!(
-            "{}, {ratio}: G/p = {coarse:.5}, {fine:.5}; {speed}",
+            "{}, {ratio}: G/p = {coarse:.5}, {fine:.5}; {speed}; diagonal G/p = {diagonal:.5}",
             shape.name()
         );
     }
