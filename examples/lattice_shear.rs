@@ -12,6 +12,11 @@
 //! wave of speed √(G/ρ0), which no viscosity accounts for (`tests/wall_slip.rs`, the cubic
 //! spline's no-slip excess).
 //!
+//! This is the long-wave limit of the linear stability analysis of a particle lattice that
+//! Dehnen & Aly (2012, "Improving convergence in smoothed particle hydrodynamics simulations
+//! without pairing instability", MNRAS 425, 1068-1082) carry out over all wave numbers, where
+//! they find the Wendland kernels free of the pairing instability at any neighbour number.
+//!
 //! `cargo run --release --example lattice_shear`
 
 use slosh::sph::kernel::{Kernel, KernelShape};
