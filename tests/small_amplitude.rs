@@ -122,6 +122,12 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
     check_quasi_static_of(&recommended_model(0.005));
 }
 
+#[test]
+#[ignore = "TO MEASURE"]
+fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_2_8_mm() {
+    check_quasi_static_of(&recommended_model(0.0028));
+}
+
 /// The paper's tank at its resolution (dp = 2.8 mm, `cases/paper.toml`) between dummy walls
 /// with the smooth wall pressure force (`sph.wall_pressure_force = "smooth"`), cubic spline, no δ.
 fn smooth_band() -> Case {
