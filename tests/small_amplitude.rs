@@ -123,7 +123,7 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
 }
 
 #[test]
-#[ignore = "TO MEASURE"]
+#[ignore = "fails at dp = 2.8 mm (measured 2026-12-22, 31 min beside another job): 0.9898 of the quasi-static moment at 6° (bound 1%, lag 0.2°) and 0.970 at 0.5° (bound 2%, lag 2.3°); at 5 mm 0.974 and 0.956"]
 fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_2_8_mm() {
     check_quasi_static_of(&recommended_model(0.0028));
 }
