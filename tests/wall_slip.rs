@@ -34,7 +34,10 @@
 //! grows with time (1.19 at 0.1 s), and at dp = 2.5 mm it is 1.69 at α = 0.4; the particles keep
 //! their lattice rows. So part of the momentum crosses the layer by something other than Π: the
 //! cubic spline's square lattice carries shear. With Wendland C2 at h = 1.6 dp the same slides
-//! give 0.99, 0.96 and 0.95 times Stokes' at the three α, and 1.00 at dp = 2.5 mm.
+//! give 0.99, 0.96 and 0.95 times Stokes' at the three α, and 1.00 at dp = 2.5 mm. The lattice
+//! sum of `examples/lattice_shear.rs` gives the cubic spline's lattice at 1.3 dp a shear modulus
+//! of 0.070 p under a pressure p, and the cubic spline at 1.5, 1.6 and 2.0 dp (0.016, −0.006 and
+//! 0.010 p) gives 1.03, 0.90 and 0.99 times Stokes' here.
 
 mod common;
 
