@@ -58,9 +58,9 @@ fn check_quasi_static_of(base: &Case) {
     // 0.5°, are against the exact quasi-static moment, so the 1% at 6° leaves no room for the
     // dynamic part: the reference is the quasi-static moment times linear theory's dynamic
     // factor K(ω)/K(0), computed, not fitted.
+    let omega_1 = base.first_sloshing_frequency();
     let mut failures = Vec::new();
     for (roll_deg, bound) in [(6.0, 0.01), (0.5, 0.02)] {
-        let omega_1 = common::coarse_case().first_sloshing_frequency();
         let case = rolled(base, roll_deg, 0.1 * omega_1, 3.0);
         let tank = case.linear_tank();
         let dynamic = tank.moment_per_radian(case.motion.omega) / tank.static_moment_per_radian();

@@ -77,12 +77,14 @@ struct Model {
     smoothing_ratio: Real,
 }
 
-/// The cubic spline at the paper's h = 1.3 dp with the wall pressure force `pressure_force`.
+/// The cubic spline at its default (the paper's) h = 1.3 dp with the wall pressure force
+/// `pressure_force`.
 fn cubic(pressure_force: WallPressureForce) -> Model {
+    let kernel = KernelShape::CubicSpline;
     Model {
         pressure_force,
-        kernel: KernelShape::CubicSpline,
-        smoothing_ratio: 1.3,
+        kernel,
+        smoothing_ratio: kernel.default_smoothing_ratio(),
     }
 }
 
