@@ -187,7 +187,9 @@ pub fn suite() -> Vec<ValidationCase> {
     let h = 0.3;
     let mut lobovsky = dam_break(1.61, 0.6, h, 60.0, 4.0 * h);
     // The paper's f = 0.01 c_s² cannot stop the impact jet (about twice √(2gH)) within the
-    // kernel range 2h: particles reach the wall and Δt_3 collapses. 4× stops it in 0.75h.
+    // kernel range 2h (it stops a lone particle up to 3.1 m/s here,
+    // `RepulsiveForce::largest_stopped_speed`): particles reach the wall and Δt_3 collapses.
+    // 4× stops it in 0.75h.
     lobovsky.sph.boundary_force_coefficient = 0.04;
     lobovsky.probes = [("sensor1", 0.003), ("sensor3", 0.030), ("sensor4", 0.080)]
         .iter()

@@ -199,3 +199,31 @@ fn a_case_that_stops_is_reported_as_failed_and_the_others_are_kept() {
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("The simulation stopped:"), "{html}");
 }
+
+#[test]
+fn the_papers_force_coefficient_stops_at_the_lobovsky_impact_and_says_why() {
+    // validate.rs gives Lobovsky's dam break 4× the paper's f: the impact jet (about
+    // 2 √(2gH) = 4.9 m/s) runs faster than f = 0.01 c_s² can stop (3.1 m/s at c_s = 24 m/s).
+    // With the paper's f the run must stop with the walls' limit and the remedies named,
+    // not with a bare "unstable".
+    let mut lobovsky = suite()
+        .into_iter()
+        .find(|c| c.name == "lobovsky")
+        .expect("the suite has Lobovsky's dam break");
+    lobovsky.case.sph.boundary_force_coefficient = 0.01;
+    let message = match run_validation(&lobovsky) {
+        Ok(_) => panic!("the paper's f held Lobovsky's impact"),
+        Err(error) => error.to_string(),
+    };
+    eprintln!("{message}");
+    let c_s = lobovsky.case.sph.sound_speed;
+    let largest = (2.0 * 22.0 / 27.0 * 0.01 * c_s * c_s).sqrt();
+    for needed in [
+        "time step collapsed".to_string(),
+        format!("up to {largest:.2} m/s"),
+        "sph.boundary_force_coefficient".to_string(),
+        "sph.walls = \"dummy\"".to_string(),
+    ] {
+        assert!(message.contains(&needed), "no {needed:?} in: {message}");
+    }
+}

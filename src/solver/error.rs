@@ -46,7 +46,8 @@ pub enum SimulationError {
     },
     /// The boundary criterion drove the time step to a vanishing value.
     #[error(
-        "at t = {time:.6} s the time step collapsed to {dt:.3e} s: fluid particle {particle} is {distance:.3e} m from a wall (boundary criterion of section 3.5); the run is unstable"
+        "at t = {time:.6} s the time step collapsed to {dt:.3e} s: fluid particle {particle} is {distance:.3e} m from a wall (boundary criterion of section 3.5), moving at {speed:.2} m/s; the run is unstable{}",
+        collapse_hint(*stopped_up_to)
     )]
     TimeStepCollapsed {
         /// Simulated time (s).
@@ -57,7 +58,24 @@ pub enum SimulationError {
         dt: Real,
         /// Smallest normal distance to a boundary particle (m).
         distance: Real,
+        /// That particle's speed (m/s, earth frame).
+        speed: Real,
+        /// The largest speed the walls stop a lone particle at (m/s), for a bounded wall force
+        /// (`Walls::largest_stopped_speed`).
+        stopped_up_to: Option<Real>,
     },
+}
+
+/// What to do about a collapsed step: with a bounded wall force, its limit and the remedies.
+fn collapse_hint(stopped_up_to: Option<Real>) -> String {
+    match stopped_up_to {
+        Some(speed) => format!(
+            ". The repulsive walls (eqs. 9-11) stop a lone particle running straight at a wall \
+             only up to {speed:.2} m/s, and less when liquid pushes behind it (a wave impact): \
+             raise sph.boundary_force_coefficient or use sph.walls = \"dummy\""
+        ),
+        None => String::new(),
+    }
 }
 
 /// Whether the fluid at `time`, with the tank at `pose`, is still physical: the first particle

@@ -359,11 +359,18 @@ impl ParticleSystem for Dynamics<'_> {
             let closest = (0..rates.len())
                 .min_by(|&a, &b| rates[a].nearest_wall.total_cmp(&rates[b].nearest_wall))
                 .unwrap_or(0);
+            let fluid = &self.fluid;
+            let speed = match (fluid.vx.get(closest), fluid.vy.get(closest)) {
+                (Some(u), Some(v)) => u.hypot(*v),
+                _ => 0.0,
+            };
             return Err(SimulationError::TimeStepCollapsed {
                 time: self.clock.time,
                 particle: self.fluid.id.get(closest).copied().unwrap_or(0),
                 dt: limits.step(),
                 distance: nearest_wall,
+                speed,
+                stopped_up_to: self.walls.largest_stopped_speed(),
             });
         }
         Ok(limits)

@@ -176,6 +176,18 @@ pub enum Walls {
     Dummy(DummyWalls),
 }
 
+impl Walls {
+    /// The largest speed (m/s) at which the walls stop a lone particle running straight at
+    /// them, for a bounded wall force (the repulsive walls); `None` for the dummy walls, whose
+    /// pressure grows with the compression.
+    pub fn largest_stopped_speed(&self) -> Option<Real> {
+        match self {
+            Walls::Repulsive(walls) => Some(walls.largest_stopped_speed()),
+            Walls::Dummy(_) => None,
+        }
+    }
+}
+
 impl WallModel for Walls {
     fn particles(&self) -> &BoundaryParticles {
         match self {

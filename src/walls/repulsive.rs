@@ -55,6 +55,12 @@ impl RepulsiveWalls {
         }
     }
 
+    /// The largest speed (m/s) at which a lone particle running straight at a wall is stopped
+    /// before its line (`RepulsiveForce::largest_stopped_speed`).
+    pub fn largest_stopped_speed(&self) -> Real {
+        self.force.largest_stopped_speed()
+    }
+
     /// Calls `visit(a, F)` for every fluid-wall pair in range, in a fixed order: F (N/m) is the
     /// magnitude of the liquid's push on boundary particle a along −n, m_i times the repulsion
     /// of eqs. (9)-(11), with the pairs of the last list update (none before the first) and the
@@ -211,6 +217,15 @@ impl RepulsiveForce {
         self.range
     }
 
+    /// The largest normal speed (m/s) a lone particle running straight at a wall can have and
+    /// still be stopped before the wall line: ½v² = (f/h)·h ∫₀² F_b(u) du = (22/27) f, from
+    /// eq. (9) (the force is bounded, so it cannot stop any speed). Liquid pushing behind the
+    /// particle lowers it.
+    pub fn largest_stopped_speed(&self) -> Real {
+        let f = self.strength_over_h / self.inverse_smoothing_length;
+        (2.0 * BOUNDARY_PROFILE_INTEGRAL * f).sqrt()
+    }
+
     /// Magnitude of the acceleration (m/s²) along n for normal distance `normal_distance` and
     /// tangential distance `tangential_distance` to a boundary particle of spacing `spacing`.
     #[inline]
@@ -253,6 +268,9 @@ impl RepulsiveForce {
         (acceleration != 0.0).then_some((acceleration, normal))
     }
 }
+
+/// ∫₀² F_b(u) du of eq. (9): 4/9 on the plateau, 1/2 − 4/9 + 4/27 on [2/3, 1], 1/6 on [1, 2].
+pub const BOUNDARY_PROFILE_INTEGRAL: Real = 22.0 / 27.0;
 
 /// Dimensionless profile of the boundary repulsion, eq. (9) without the factor f:
 /// 2/3 for u < 2/3, 2u − 3/2 u² for 2/3 ≤ u ≤ 1, (2 − u)²/2 for 1 < u ≤ 2, 0 beyond.
@@ -321,6 +339,64 @@ mod tests {
             // P sums to one along the wall, so the sum is f/h·F_b(u) up to rounding.
             assert!((total(x) - reference).abs() < 1e-9 * reference);
         }
+    }
+
+    #[test]
+    fn the_profile_integral_is_the_quadrature_of_the_profile() {
+        // Midpoint rule with 2·10⁵ cells on a piecewise quadratic with two kinks: error below
+        // 1e-9, far under the 1e-6 checked.
+        let cells = 200_000;
+        let width = 2.0 / cells as Real;
+        let sum: Real = (0..cells)
+            .map(|k| boundary_profile((k as Real + 0.5) * width) * width)
+            .sum();
+        assert!((sum - BOUNDARY_PROFILE_INTEGRAL).abs() < 1e-6, "{sum}");
+    }
+
+    /// Whether a lone particle started 2.5h above the bottom wall of a wide tank, running
+    /// straight down at `speed`, reaches the wall line: leap-frog under the summed repulsion of
+    /// every bottom-wall particle (eqs. 9-11), no gravity, no liquid.
+    fn reaches_the_wall(force: &RepulsiveForce, walls: &BoundaryParticles, speed: Real) -> bool {
+        let h = force.range() / 2.0;
+        let (x, mut y, mut v) = (0.0123, 2.5 * h, -speed);
+        let dt = 1e-4 * h / speed;
+        let acceleration = |y: Real| -> Real {
+            (0..walls.len())
+                .filter(|&a| walls.ny[a] == 1.0)
+                .filter_map(|a| force.repulsion(walls, a, x, y))
+                .map(|(acceleration, _)| acceleration)
+                .sum()
+        };
+        let mut a = acceleration(y);
+        while v < 0.0 {
+            v += 0.5 * dt * a;
+            y += dt * v;
+            if y <= 0.0 {
+                return true;
+            }
+            a = acceleration(y);
+            v += 0.5 * dt * a;
+        }
+        false
+    }
+
+    #[test]
+    fn a_lone_particle_is_stopped_below_the_largest_stopped_speed_and_not_above() {
+        let tank = TankShape {
+            breadth: 1.0,
+            height: 0.5,
+            bottom_above_axis: 0.0,
+        };
+        // The paper's 2.8 mm case: h = 3.64 mm, Δp = 3 mm, c_s = 25 m/s, f = 0.01 c_s².
+        let walls = BoundaryParticles::for_tank(&tank, 0.003, false);
+        let force = RepulsiveForce::new(0.00364, 25.0, 0.01);
+        let largest = force.largest_stopped_speed();
+        // √(2 · 22/27 · 6.25) by hand.
+        assert!((largest - 3.1914).abs() < 1e-4, "{largest}");
+        // 3% in speed is 6% of the energy, thousands of times the leap-frog's energy error
+        // with 10⁴ steps over the range.
+        assert!(!reaches_the_wall(&force, &walls, 0.97 * largest));
+        assert!(reaches_the_wall(&force, &walls, 1.03 * largest));
     }
 
     #[test]
