@@ -318,13 +318,18 @@ pub fn tangential_weight(tangential_distance: Real, boundary_spacing: Real) -> R
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_particle_sliding_along_a_wall_feels_a_constant_force() {
-        let tank = TankShape {
+    /// A tank 1 m wide and 0.5 m high, its bottom on the axis: long straight walls.
+    fn wide_tank() -> TankShape {
+        TankShape {
             breadth: 1.0,
             height: 0.5,
             bottom_above_axis: 0.0,
-        };
+        }
+    }
+
+    #[test]
+    fn a_particle_sliding_along_a_wall_feels_a_constant_force() {
+        let tank = wide_tank();
         let b = BoundaryParticles::for_tank(&tank, 0.01, false);
         let force = RepulsiveForce::new(0.013, 25.0, 0.01);
         let total = |x: Real| -> Real {
@@ -382,11 +387,7 @@ mod tests {
 
     #[test]
     fn a_lone_particle_is_stopped_below_the_largest_stopped_speed_and_not_above() {
-        let tank = TankShape {
-            breadth: 1.0,
-            height: 0.5,
-            bottom_above_axis: 0.0,
-        };
+        let tank = wide_tank();
         // The paper's 2.8 mm case: h = 3.64 mm, Δp = 3 mm, c_s = 25 m/s, f = 0.01 c_s².
         let walls = BoundaryParticles::for_tank(&tank, 0.003, false);
         let force = RepulsiveForce::new(0.00364, 25.0, 0.01);
