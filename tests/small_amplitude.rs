@@ -128,6 +128,14 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
     check_quasi_static_of(&recommended_model(0.0028));
 }
 
+#[test]
+#[ignore = "slow (~35 min on 2 cores at dp = 2.8 mm); passes: 0.962, 0.981 and 0.983 of linear theory, lags 4.3°, −1.5° and 0.2°, at 0.8, 1.4 and 2.0 rad/s, measured by `slosh sweep` with these windows (docs/fidelity.md)"]
+fn at_half_a_degree_below_resonance_the_recommended_model_follows_linear_theory() {
+    // The 5% and 5° below 0.8 ω_1, for the model docs/fidelity.md recommends for small
+    // angles, at the resolution its case file gives (2.8 mm).
+    common::check_half_degree_of(&recommended_model(0.0028), &[0.8, 1.4, 2.0]);
+}
+
 /// The paper's tank at its resolution (dp = 2.8 mm, `cases/paper.toml`) between dummy walls
 /// with the smooth wall pressure force (`sph.wall_pressure_force = "smooth"`), cubic spline, no δ.
 fn smooth_band() -> Case {
