@@ -1022,6 +1022,17 @@ impl slosh::sweep::SweepObserver for SweepBars {
         self.multi.suspend(|| eprintln!("warning: {rejected}"));
     }
 
+    fn failed_before(&self, record: &slosh::sweep::FailureRecord, path: &Path) {
+        self.multi.suspend(|| {
+            eprintln!(
+                "note: ω = {} rad/s failed in an earlier sweep of this folder ({}): {}; computing it again",
+                record.omega,
+                path.display(),
+                record.error
+            )
+        });
+    }
+
     fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
         let mut running = self.running.lock().expect("not poisoned");
         if let Some(k) = running.iter().position(|(w, _)| *w == result.omega) {
@@ -1125,6 +1136,17 @@ struct StudyBars {
 impl slosh::sweep::SweepObserver for StudyBars {
     fn rejected(&self, rejected: &slosh::sweep::Rejected) {
         self.overall.suspend(|| eprintln!("warning: {rejected}"));
+    }
+
+    fn failed_before(&self, record: &slosh::sweep::FailureRecord, path: &Path) {
+        self.overall.suspend(|| {
+            eprintln!(
+                "note: ω = {} rad/s failed in an earlier sweep of this folder ({}): {}; computing it again",
+                record.omega,
+                path.display(),
+                record.error
+            )
+        });
     }
 
     fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
@@ -1300,6 +1322,12 @@ fn redraw(folder: &slosh::sweep::SweepFolder, case: &Case) -> Result<()> {
 fn print_redrawn(redrawn: slosh::report::Redrawn) {
     for rejected in &redrawn.rejected {
         eprintln!("warning: {rejected}");
+    }
+    for failure in &redrawn.failures {
+        eprintln!(
+            "warning: ω = {} rad/s has no result: it failed ({})",
+            failure.omega, failure.error
+        );
     }
     say!("results: {}", redrawn.results_csv.display());
     for file in redrawn.figures {

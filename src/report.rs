@@ -682,6 +682,20 @@ pub struct Redrawn {
     pub rejected: Vec<crate::sweep::Rejected>,
     /// Results drawn.
     pub results: usize,
+    /// Frequencies that failed in a sweep of the folder and have no result, with why.
+    pub failures: Vec<crate::sweep::FailureRecord>,
+}
+
+/// The failed frequencies of `records` for a message: empty, or "; failed: ω = … rad/s (…)".
+fn failed_list(records: &[crate::sweep::FailureRecord]) -> String {
+    if records.is_empty() {
+        return String::new();
+    }
+    let each: Vec<String> = records
+        .iter()
+        .map(|r| format!("ω = {} rad/s ({})", r.omega, r.error))
+        .collect();
+    format!("; failed: {}", each.join("; "))
 }
 
 /// Why a sweep folder could not be redrawn.
@@ -696,9 +710,14 @@ pub enum RedrawError {
     /// A surface snapshot is damaged.
     #[error("{0}: not a free-surface snapshot written by slosh")]
     Snapshot(String),
-    /// The folder holds no result that passes its checks.
-    #[error("{0} holds no finished frequency yet")]
-    Empty(String),
+    /// The folder holds no result that passes its checks (and these failed frequencies).
+    #[error("{folder} holds no finished frequency yet{}", failed_list(failures))]
+    Empty {
+        /// The folder.
+        folder: String,
+        /// Its failed frequencies.
+        failures: Vec<crate::sweep::FailureRecord>,
+    },
     /// The sweep to compare is of another tank or roll than the folder's.
     #[error(
         "{other} cannot be drawn on the figures of {folder}: the linear-theory and quasi-static curves are drawn once, so both sweeps must be of the same tank, liquid and roll, and {}",
@@ -824,7 +843,10 @@ fn compared_results(
     }
     let stored = other.folder.stored_results()?;
     if stored.results.is_empty() {
-        return Err(RedrawError::Empty(other.folder.dir().display().to_string()));
+        return Err(RedrawError::Empty {
+            folder: other.folder.dir().display().to_string(),
+            failures: other.folder.failures()?,
+        });
     }
     Ok((sph_model_label(other.case), stored))
 }
@@ -844,7 +866,10 @@ pub fn redraw_sweep(
         .transpose()?;
     let mut stored = folder.write_results_csv()?;
     if stored.results.is_empty() {
-        return Err(RedrawError::Empty(folder.dir().display().to_string()));
+        return Err(RedrawError::Empty {
+            folder: folder.dir().display().to_string(),
+            failures: folder.failures()?,
+        });
     }
     let label = sph_model_label(case);
     let mut sweeps = vec![SweepSeries {
@@ -871,6 +896,16 @@ pub fn redraw_sweep(
         }
     }
     let results = stored.results.len();
+    let failures = folder
+        .failures()?
+        .into_iter()
+        .filter(|f| {
+            !stored
+                .results
+                .iter()
+                .any(|r| r.omega.to_bits() == f.omega.to_bits())
+        })
+        .collect();
     if let Some((_, other_stored)) = other {
         stored.rejected.extend(other_stored.rejected);
     }
@@ -879,6 +914,7 @@ pub fn redraw_sweep(
         figures: files,
         results,
         rejected: stored.rejected,
+        failures,
     })
 }
 

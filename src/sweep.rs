@@ -200,6 +200,19 @@ impl std::fmt::Display for Rejected {
     }
 }
 
+/// Why a frequency of a sweep failed, kept in its folder (`runs/omega_<ω>_failed.toml`) until
+/// the frequency is computed: a missing frequency says why it is missing. It is no result and
+/// nothing reads a number from it; a sweep computes the frequency again and says so.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailureRecord {
+    /// The frequency (rad/s).
+    pub omega: Real,
+    /// The failed computation (`computation_fingerprint`).
+    pub computation_fingerprint: String,
+    /// The error, as printed.
+    pub error: String,
+}
+
 /// The results found in a sweep folder.
 #[derive(Debug, Clone, Default)]
 pub struct StoredResults {
@@ -357,6 +370,59 @@ impl SweepFolder {
             .join(format!("{}_timeseries.csv", stem(omega)))
     }
 
+    /// Path of a frequency's failure record (`FailureRecord`).
+    pub fn failure_path(&self, omega: Real) -> PathBuf {
+        self.dir
+            .join("runs")
+            .join(format!("{}_failed.toml", stem(omega)))
+    }
+
+    /// The failure record of ω, if the folder keeps a readable one.
+    pub fn failure(&self, omega: Real) -> Option<FailureRecord> {
+        let text = std::fs::read_to_string(self.failure_path(omega)).ok()?;
+        toml::from_str(&text).ok()
+    }
+
+    /// Every readable failure record in `runs/`, by increasing ω.
+    pub fn failures(&self) -> Result<Vec<FailureRecord>, SweepError> {
+        let runs = self.dir.join("runs");
+        let entries =
+            std::fs::read_dir(&runs).map_err(io_error(format!("reading {}", runs.display())))?;
+        let mut records = Vec::new();
+        for entry in entries {
+            let path = entry.map_err(io_error("listing runs"))?.path();
+            if path.to_string_lossy().ends_with("_failed.toml") {
+                let text = std::fs::read_to_string(&path)
+                    .map_err(io_error(format!("reading {}", path.display())))?;
+                if let Ok(record) = toml::from_str::<FailureRecord>(&text) {
+                    records.push(record);
+                }
+            }
+        }
+        records.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+        Ok(records)
+    }
+
+    /// Keeps `record` as its frequency's failure record.
+    fn write_failure(&self, record: &FailureRecord) -> Result<(), SweepError> {
+        let path = self.failure_path(record.omega);
+        let text = toml::to_string(record).expect("a failure record serialises");
+        write_atomically(&path, text.as_bytes())
+            .map_err(io_error(format!("writing {}", path.display())))
+    }
+
+    /// Removes ω's failure record, if any: the frequency has a result now.
+    fn clear_failure(&self, omega: Real) -> Result<(), SweepError> {
+        let path = self.failure_path(omega);
+        match std::fs::remove_file(&path) {
+            Err(error) if error.kind() != std::io::ErrorKind::NotFound => Err(SweepError::Io {
+                context: format!("removing {}", path.display()),
+                error,
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// Path of a frequency's free-surface snapshot at `which` ("theta0" or "thetamax").
     pub fn surface_path(&self, omega: Real, which: &str) -> PathBuf {
         self.dir
@@ -447,7 +513,9 @@ impl SweepFolder {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            if !(name.starts_with("omega_") && name.ends_with(".toml")) {
+            if !(name.starts_with("omega_") && name.ends_with(".toml"))
+                || name.ends_with("_failed.toml")
+            {
                 continue;
             }
             match self.check(&path) {
@@ -526,6 +594,8 @@ pub trait SweepObserver: Sync {
     fn finished(&self, _result: &FrequencyResult, _computed: bool) {}
     /// A stored result was not used (it is recomputed).
     fn rejected(&self, _rejected: &Rejected) {}
+    /// A frequency about to be computed failed in an earlier sweep of this folder (`path`).
+    fn failed_before(&self, _record: &FailureRecord, _path: &Path) {}
 }
 
 /// Ignores a sweep's progress.
@@ -780,6 +850,12 @@ fn pending_frequencies(
                 pending.push(omega);
             }
         }
+        if pending.last() == Some(&omega) {
+            if let Some(record) = job.folder.failure(omega) {
+                job.observer
+                    .failed_before(&record, &job.folder.failure_path(omega));
+            }
+        }
     }
     Ok(pending)
 }
@@ -800,7 +876,7 @@ pub fn compute_frequency(
     settled: &Simulation,
 ) -> Result<FrequencyResult, SweepError> {
     let capture = job.surface_omegas.iter().any(|s| (s - omega).abs() < 1e-9);
-    let result = run_one(
+    let outcome = run_one(
         job.case,
         omega,
         window_scale,
@@ -808,7 +884,21 @@ pub fn compute_frequency(
         settled,
         capture,
         job.observer,
-    )?;
+    );
+    let result = match outcome {
+        Ok(result) => result,
+        Err(SweepError::Run { omega, error }) => {
+            // The simulation itself failed: the folder keeps why, beside the missing result.
+            job.folder.write_failure(&FailureRecord {
+                omega,
+                computation_fingerprint: computation_fingerprint(job.case, omega, window_scale),
+                error: error.to_string(),
+            })?;
+            return Err(SweepError::Run { omega, error });
+        }
+        Err(error) => return Err(error),
+    };
+    job.folder.clear_failure(omega)?;
     job.observer.finished(&result, true);
     Ok(result)
 }

@@ -310,3 +310,87 @@ fn report_compares_a_second_wall_model_of_the_same_tank() {
     assert_eq!(svg_of("amplitude").unwrap(), compared, "left as it was");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Records the failure records a sweep reports before computing their frequencies again.
+#[derive(Default)]
+struct FailedBefore(std::sync::Mutex<Vec<slosh::sweep::FailureRecord>>);
+
+impl slosh::sweep::SweepObserver for FailedBefore {
+    fn failed_before(&self, record: &slosh::sweep::FailureRecord, _path: &std::path::Path) {
+        self.0.lock().unwrap().push(record.clone());
+    }
+}
+
+/// The coarse paper tank rolled 20° at ω = 4.34 rad/s with a fifth of the paper's wall force:
+/// the wave front reaches a wall and the step collapses about 1.3 s into the roll.
+fn failing_case() -> slosh::case::Case {
+    let mut case = common::coarse_case();
+    case.motion.roll_amplitude_deg = 20.0;
+    case.sph.boundary_force_coefficient = 0.002;
+    case.run.settling_time = 0.5;
+    case.validate().unwrap();
+    case
+}
+
+#[test]
+fn a_failed_frequency_leaves_why_in_its_folder_and_the_next_sweep_says_so() {
+    let case = failing_case();
+    let omega = 4.34;
+    let dir = scratch("failed");
+    let folder = SweepFolder::open(&dir, &case).unwrap();
+    let first = run_sweep(&case, &[omega], 1.0, &folder, false, &[], &QuietSweep);
+    assert!(
+        matches!(first, Err(SweepError::Run { .. })),
+        "the weak walls held: {first:?}"
+    );
+    let record = folder.failure(omega).expect("a failure record");
+    assert!(
+        record.error.contains("time step collapsed"),
+        "{}",
+        record.error
+    );
+    assert_eq!(
+        record.computation_fingerprint,
+        slosh::sweep::computation_fingerprint(&case, omega, 1.0)
+    );
+    // The record is no result: nothing is rejected, results.csv has only its header.
+    let stored = folder.write_results_csv().unwrap();
+    assert!(stored.results.is_empty() && stored.rejected.is_empty());
+    assert_eq!(folder.failures().unwrap(), vec![record.clone()]);
+    // The next sweep says so before computing it again (and it fails again).
+    let observer = FailedBefore::default();
+    let second = run_sweep(&case, &[omega], 1.0, &folder, false, &[], &observer);
+    assert!(second.is_err());
+    assert_eq!(*observer.0.lock().unwrap(), vec![record]);
+    let message =
+        slosh::report::redraw_sweep(&folder, &case, &slosh::report::Reference::default(), None)
+            .expect_err("nothing to draw")
+            .to_string();
+    assert!(
+        message.contains("failed: ω = 4.34 rad/s"),
+        "report without the failure: {message}"
+    );
+}
+
+#[test]
+fn a_computed_frequency_clears_its_old_failure_record() {
+    let case = small_case();
+    let omega = case.first_sloshing_frequency();
+    let dir = scratch("cleared");
+    let folder = SweepFolder::open(&dir, &case).unwrap();
+    let record = slosh::sweep::FailureRecord {
+        omega,
+        computation_fingerprint: slosh::sweep::computation_fingerprint(&case, omega, 1.0),
+        error: "an earlier failure".into(),
+    };
+    std::fs::write(
+        folder.failure_path(omega),
+        toml::to_string(&record).unwrap(),
+    )
+    .unwrap();
+    let observer = FailedBefore::default();
+    run_sweep(&case, &[omega], 1.0, &folder, false, &[], &observer).unwrap();
+    assert_eq!(*observer.0.lock().unwrap(), vec![record]);
+    assert!(folder.failure(omega).is_none());
+    assert!(!folder.failure_path(omega).exists());
+}
