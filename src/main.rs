@@ -1023,14 +1023,8 @@ impl slosh::sweep::SweepObserver for SweepBars {
     }
 
     fn failed_before(&self, record: &slosh::sweep::FailureRecord, path: &Path) {
-        self.multi.suspend(|| {
-            eprintln!(
-                "note: ω = {} rad/s failed in an earlier sweep of this folder ({}): {}; computing it again",
-                record.omega,
-                path.display(),
-                record.error
-            )
-        });
+        self.multi
+            .suspend(|| eprintln!("{}", failed_before_note(record, path)));
     }
 
     fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
@@ -1127,6 +1121,16 @@ fn sweep(
     redraw(&folder, &case)
 }
 
+/// The note printed before a frequency that failed in an earlier sweep is computed again.
+fn failed_before_note(record: &slosh::sweep::FailureRecord, path: &Path) -> String {
+    format!(
+        "note: ω = {} rad/s failed in an earlier sweep of this folder ({}): {}; computing it again",
+        record.omega,
+        path.display(),
+        record.error
+    )
+}
+
 /// Progress of a study: one overall bar over its points and a line per finished point.
 struct StudyBars {
     overall: ProgressBar,
@@ -1139,14 +1143,8 @@ impl slosh::sweep::SweepObserver for StudyBars {
     }
 
     fn failed_before(&self, record: &slosh::sweep::FailureRecord, path: &Path) {
-        self.overall.suspend(|| {
-            eprintln!(
-                "note: ω = {} rad/s failed in an earlier sweep of this folder ({}): {}; computing it again",
-                record.omega,
-                path.display(),
-                record.error
-            )
-        });
+        self.overall
+            .suspend(|| eprintln!("{}", failed_before_note(record, path)));
     }
 
     fn finished(&self, result: &slosh::sweep::FrequencyResult, computed: bool) {
