@@ -385,13 +385,9 @@ impl SweepFolder {
 
     /// Every readable failure record in `runs/`, by increasing ω.
     pub fn failures(&self) -> Result<Vec<FailureRecord>, SweepError> {
-        let runs = self.dir.join("runs");
-        let entries =
-            std::fs::read_dir(&runs).map_err(io_error(format!("reading {}", runs.display())))?;
         let mut records = Vec::new();
-        for entry in entries {
-            let path = entry.map_err(io_error("listing runs"))?.path();
-            if path.to_string_lossy().ends_with("_failed.toml") {
+        for (path, name) in self.runs_files()? {
+            if name.ends_with("_failed.toml") {
                 let text = std::fs::read_to_string(&path)
                     .map_err(io_error(format!("reading {}", path.display())))?;
                 if let Ok(record) = toml::from_str::<FailureRecord>(&text) {
@@ -401,6 +397,23 @@ impl SweepFolder {
         }
         records.sort_by(|a, b| a.omega.total_cmp(&b.omega));
         Ok(records)
+    }
+
+    /// Every file in `runs/`, with its name.
+    fn runs_files(&self) -> Result<Vec<(PathBuf, String)>, SweepError> {
+        let runs = self.dir.join("runs");
+        let entries =
+            std::fs::read_dir(&runs).map_err(io_error(format!("reading {}", runs.display())))?;
+        let mut files = Vec::new();
+        for entry in entries {
+            let path = entry.map_err(io_error("listing runs"))?.path();
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            files.push((path, name));
+        }
+        Ok(files)
     }
 
     /// Keeps `record` as its frequency's failure record.
@@ -503,16 +516,8 @@ impl SweepFolder {
     /// Every result file in `runs/` (files named `omega_*.toml`; anything else is ignored),
     /// checked: those that pass by increasing ω, and those that do not with the reason.
     pub fn stored_results(&self) -> Result<StoredResults, SweepError> {
-        let runs = self.dir.join("runs");
         let mut stored = StoredResults::default();
-        let entries =
-            std::fs::read_dir(&runs).map_err(io_error(format!("reading {}", runs.display())))?;
-        for entry in entries {
-            let path = entry.map_err(io_error("listing runs"))?.path();
-            let name = path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
+        for (path, name) in self.runs_files()? {
             if !(name.starts_with("omega_") && name.ends_with(".toml"))
                 || name.ends_with("_failed.toml")
             {
