@@ -6,6 +6,8 @@
 #
 #   scripts/decay_table.sh [OUT_DIR] [DP_M ...]     (default slosh-decay-table, 0.0028 0.002 0.0014)
 #   AMPLITUDE=6 SLOSH=target/release/slosh scripts/decay_table.sh out 0.005
+#   WALLS=dummy THREADS=1 scripts/decay_table.sh out 0.0014   (one wall model, one thread: two
+#                                                              such jobs share 2 cores best)
 #
 # Cost: about 2 (repulsive) and 4 (dummy) times a 10-period `slosh run` at ω_1 at each dp
 # (19.5 periods and the settling), on 2 cores roughly 6 and 12 minutes at 2.8 mm.
@@ -16,20 +18,22 @@ amplitude=${AMPLITUDE:-1}
 work=${1:-slosh-decay-table}
 shift || true
 spacings=${*:-0.0028 0.002 0.0014}
+wall_models=${WALLS:-repulsive dummy}
+threads=(${THREADS:+--threads "$THREADS"})
 mkdir -p "$work"
 value() { awk -F' = ' -v key="$1" '$1 == key { print $2; exit }' "$2"; }
 echo "| dp (mm) | walls | θa (°) | ω_d (rad/s) | ω_d/ω_1 | ζ | extrema fitted | laminar ζ | bulk ζ, α h c_s/8 | bulk ζ, α h c_s/16 | wall s |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for dp in $spacings; do
     boundary=$(awk -v dp="$dp" 'BEGIN { printf "%.6g", dp * 3.0 / 2.8 }')
-    for walls in repulsive dummy; do
+    for walls in $wall_models; do
         dir="$work/dp-$dp-$walls"
         mkdir -p "$dir"
         sed -e "s/^particle_spacing = [0-9.e-]*/particle_spacing = $dp/" \
             -e "s/^boundary_spacing = [0-9.e-]*/boundary_spacing = $boundary/" \
             -e "s/^\[sph\]/[sph]\nwalls = \"$walls\"/" \
             cases/paper.toml > "$dir/input.toml"
-        if ! "$slosh" decay "$dir/input.toml" --amplitude "$amplitude" --out "$dir" \
+        if ! "$slosh" "${threads[@]}" decay "$dir/input.toml" --amplitude "$amplitude" --out "$dir" \
             > "$dir/decay.log" 2>&1; then
             echo "| $(awk -v d="$dp" 'BEGIN { print d * 1000 }') | $walls | $amplitude | failed: $(tail -n 1 "$dir/decay.log") | | | | | | | |"
             continue
