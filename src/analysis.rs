@@ -310,6 +310,70 @@ pub fn response(
     })
 }
 
+/// How much the response changes from one period of a window to the next: the sample standard
+/// deviations (n − 1) of the first-harmonic amplitude and lag of each single period. A steady
+/// periodic response gives zero; the window's own amplitude and lag are means over its periods,
+/// so this says how far one more or one fewer period could move them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodSpread {
+    /// Periods of the window analysed one by one.
+    pub periods: usize,
+    /// Standard deviation of the single periods' moment amplitudes (the moment's units).
+    pub amplitude: Real,
+    /// Standard deviation of the single periods' phase lags (rad), each taken within ±π of
+    /// the first period's, so that lags either side of the wrap at 270° stay close.
+    pub phase_lag: Real,
+}
+
+/// The period-to-period spread (`PeriodSpread`) of the response of `moments` to `angles` at ω
+/// over `window`: each of its whole periods analysed alone as `response` analyses the window.
+/// None for a window of one period (no spread to measure).
+pub fn period_spread(
+    times: &[Real],
+    angles: &[Real],
+    moments: &[Real],
+    omega: Real,
+    window: Window,
+) -> Result<Option<PeriodSpread>, AnalysisError> {
+    if window.periods < 2 {
+        return Ok(None);
+    }
+    let period = (window.end - window.start) / window.periods as Real;
+    let mut amplitudes = Vec::with_capacity(window.periods);
+    let mut lags = Vec::with_capacity(window.periods);
+    for k in 0..window.periods {
+        let start = window.start + k as Real * period;
+        let single = Window {
+            start,
+            end: if k + 1 == window.periods {
+                window.end
+            } else {
+                start + period
+            },
+            periods: 1,
+        };
+        let r = response(times, angles, moments, omega, single)?;
+        amplitudes.push(r.moment.amplitude);
+        lags.push(r.phase_lag);
+    }
+    let first = lags[0];
+    for lag in &mut lags {
+        *lag = first + (*lag - first + PI).rem_euclid(2.0 * PI) - PI;
+    }
+    Ok(Some(PeriodSpread {
+        periods: window.periods,
+        amplitude: sample_standard_deviation(&amplitudes),
+        phase_lag: sample_standard_deviation(&lags),
+    }))
+}
+
+/// √(Σ(x − x̄)²/(n − 1)) of at least two values.
+fn sample_standard_deviation(values: &[Real]) -> Real {
+    let n = values.len() as Real;
+    let mean = values.iter().sum::<Real>() / n;
+    (values.iter().map(|x| (x - mean).powi(2)).sum::<Real>() / (n - 1.0)).sqrt()
+}
+
 /// Which extrema of a free decay are fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Extrema {
@@ -581,6 +645,76 @@ mod tests {
             times.push(t);
         }
         times
+    }
+
+    /// Uneven samples of 0.3 + A_k sin(ωt − φ_k) in period k of 2π/ω, k = 0, 1, ..., and of
+    /// the roll sin ωt, out to `periods` periods.
+    fn piecewise_response(
+        omega: Real,
+        amplitudes: &[Real],
+        lags: &[Real],
+    ) -> (Vec<Real>, Vec<Real>, Vec<Real>) {
+        let period = 2.0 * PI / omega;
+        let times = uneven_times(amplitudes.len() as Real * period, 2e-4);
+        let piece = |t: Real| ((t / period) as usize).min(amplitudes.len() - 1);
+        let moments = times
+            .iter()
+            .map(|&t| 0.3 + amplitudes[piece(t)] * (omega * t - lags[piece(t)]).sin())
+            .collect();
+        let angles = times.iter().map(|&t| (omega * t).sin()).collect();
+        (times, angles, moments)
+    }
+
+    #[test]
+    fn a_steady_response_has_no_period_spread() {
+        let omega = 2.65;
+        let (times, angles, moments) = piecewise_response(omega, &[1.7; 6], &[0.6; 6]);
+        let window = whole_period_window(0.0, *times.last().unwrap(), omega, 0.0).unwrap();
+        let spread = period_spread(&times, &angles, &moments, omega, window)
+            .unwrap()
+            .unwrap();
+        assert_eq!(spread.periods, 6);
+        // The trapezoidal rule's error, (ωΔt)²/12 ≈ 2e-8 of the amplitude at Δt = 2e-4 s, is
+        // nearly the same in every period: 1e-6 bounds what is left of it.
+        assert!(spread.amplitude < 1e-6 * 1.7, "{spread:?}");
+        assert!(spread.phase_lag < 1e-6, "{spread:?}");
+        // One period: nothing to compare.
+        let one = whole_period_window(0.0, 2.0 * PI / omega, omega, 0.0).unwrap();
+        assert_eq!(
+            period_spread(&times, &angles, &moments, omega, one).unwrap(),
+            None
+        );
+    }
+
+    #[test]
+    fn the_period_spread_is_the_standard_deviation_of_the_single_periods() {
+        let omega = 2.65;
+        let amplitudes = [1.0, 1.2, 0.9, 1.1];
+        // Lags either side of the wrap at 270°: 272° is read as −88°.
+        let lags_deg: [Real; 4] = [268.0, 272.0, 266.0, 270.0];
+        let lags: Vec<Real> = lags_deg.iter().map(|l| l.to_radians()).collect();
+        let (times, angles, moments) = piecewise_response(omega, &amplitudes, &lags);
+        let window = whole_period_window(0.0, *times.last().unwrap(), omega, 0.0).unwrap();
+        let spread = period_spread(&times, &angles, &moments, omega, window)
+            .unwrap()
+            .unwrap();
+        let sd = |x: &[Real]| {
+            let mean = x.iter().sum::<Real>() / x.len() as Real;
+            (x.iter().map(|v| (v - mean) * (v - mean)).sum::<Real>() / (x.len() - 1) as Real).sqrt()
+        };
+        // By hand: sd(1.0, 1.2, 0.9, 1.1) = 0.1291, sd(268°, 272°, 266°, 270°) = 2.582°.
+        // The jumps between periods are smeared over one sample step at the period ends: an
+        // error of about Δt/T ≈ 1e-4 of a jump, so 1e-3 of the spread bounds it.
+        let (amplitude, lag) = (sd(&amplitudes), sd(&lags_deg));
+        assert!((amplitude - 0.129_099).abs() < 1e-6 && (lag - 2.581_989).abs() < 1e-6);
+        assert!(
+            (spread.amplitude / amplitude - 1.0).abs() < 1e-3,
+            "{spread:?} against {amplitude}"
+        );
+        assert!(
+            (spread.phase_lag.to_degrees() / lag - 1.0).abs() < 1e-3,
+            "{spread:?} against {lag}°"
+        );
     }
 
     #[test]

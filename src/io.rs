@@ -390,6 +390,14 @@ pub struct RunSummary {
     #[serde(rename = "counteracting_Nm")]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub counteracting: Option<Real>,
+    /// Standard deviation of the single periods' tank moment amplitudes in the window (N·m):
+    /// how steady the response is (`analysis::period_spread`); absent for one period.
+    #[serde(rename = "amplitude_period_sd_Nm")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude_period_sd: Option<Real>,
+    /// Standard deviation of the single periods' phase lags (degrees); absent for one period.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_lag_period_sd_deg: Option<Real>,
     /// Analysis window start (s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis_start_s: Option<Real>,
@@ -450,6 +458,8 @@ impl RunSummary {
             }),
             in_phase: phase(r.in_phase() * result.width),
             counteracting: phase(r.counteracting() * result.width),
+            amplitude_period_sd: result.tank_moment_spread().map(|(a, _)| a),
+            phase_lag_period_sd_deg: result.tank_moment_spread().map(|(_, l)| l),
             analysis_start_s: Some(r.window.start),
             analysis_end_s: Some(r.window.end),
             analysis_periods: Some(r.window.periods),
@@ -479,6 +489,8 @@ impl RunSummary {
             phase_note: None,
             in_phase: None,
             counteracting: None,
+            amplitude_period_sd: None,
+            phase_lag_period_sd_deg: None,
             analysis_start_s: None,
             analysis_end_s: None,
             analysis_periods: None,

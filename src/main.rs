@@ -3,7 +3,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use slosh::analysis::{response, whole_period_window};
+use slosh::analysis::{period_spread, response, whole_period_window};
 use slosh::case::{Case, WallKind, DEFAULT_CASE_TOML};
 use slosh::io::{read_signal, signal_columns};
 use slosh::Real;
@@ -786,6 +786,20 @@ fn analyze(
     say!("phase_reference = \"{}\"", reference.name());
     say!("in_phase = {:.6e}", r.in_phase());
     say!("counteracting = {:.6e}", r.counteracting());
+    let spread = period_spread(
+        &signal.times,
+        &signal.angles,
+        &signal.moments,
+        omega,
+        window,
+    )?;
+    if let Some(spread) = spread {
+        say!("moment_amplitude_period_sd = {:.3e}", spread.amplitude);
+        say!(
+            "phase_lag_period_sd_deg = {:.3}",
+            spread.phase_lag.to_degrees()
+        );
+    }
     Ok(())
 }
 

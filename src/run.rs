@@ -1,7 +1,10 @@
 //! One forced-roll run of a case: settling, the motion, and the first-harmonic analysis of the
 //! moment, with an observer that receives every step (for output files and progress).
 
-use crate::analysis::{first_harmonic, response, whole_period_window, AnalysisError, Response};
+use crate::analysis::{
+    first_harmonic, period_spread, response, whole_period_window, AnalysisError, PeriodSpread,
+    Response,
+};
 use crate::case::Case;
 use crate::loads::Loads;
 use crate::motion::Pose;
@@ -117,12 +120,22 @@ pub struct RunResult {
     pub mean_dt: Real,
     /// The motion's samples and step counts.
     pub motion: Motion,
+    /// How much the single periods of the window differ (moment per unit width); None for a
+    /// window of one period or a response with no phase.
+    pub spread: Option<PeriodSpread>,
 }
 
 impl RunResult {
     /// First-harmonic amplitude of the tank moment (N·m), the 2D amplitude times the width.
     pub fn tank_moment_amplitude(&self) -> Real {
         self.response.moment.amplitude * self.width
+    }
+
+    /// Period-to-period standard deviations of the tank moment's amplitude (N·m) and of the
+    /// phase lag (degrees), if measured (`analysis::period_spread`).
+    pub fn tank_moment_spread(&self) -> Option<(Real, Real)> {
+        self.spread
+            .map(|s| (s.amplitude * self.width, s.phase_lag.to_degrees()))
     }
 }
 
@@ -298,6 +311,13 @@ pub fn run_settled(
         },
         Err(error) => return Err(error.into()),
     };
+    // The single periods are analysed as the window was, so they cannot fail where it did
+    // not; a lag-less response has no lag to spread.
+    let spread = if response.phase_lag.is_finite() {
+        period_spread(times, references, moments, omega, window)?
+    } else {
+        None
+    };
     Ok(RunResult {
         response,
         phase_reference: case.phase_reference(),
@@ -305,5 +325,6 @@ pub fn run_settled(
         settling_time: case.run.settling_time,
         mean_dt: end / motion.steps.max(1) as Real,
         motion,
+        spread,
     })
 }

@@ -136,6 +136,14 @@ pub struct FrequencyResult {
     /// result stored before it existed.
     #[serde(default)]
     pub linear_theory_amplitude_nm: Option<Real>,
+    /// Standard deviation of the single periods' tank moment amplitudes in the window (N·m):
+    /// how steady the response is (`analysis::period_spread`); None for one period analysed,
+    /// or in a result stored before it existed.
+    #[serde(default)]
+    pub amplitude_period_sd_nm: Option<Real>,
+    /// Standard deviation of the single periods' phase lags (degrees); None as above.
+    #[serde(default)]
+    pub phase_lag_period_sd_deg: Option<Real>,
     /// The window simulated.
     pub window: MotionWindow,
     /// Whole periods analysed.
@@ -570,7 +578,7 @@ impl SweepFolder {
 /// One row of `results.csv` (without its line end), in `RESULTS_HEADER`'s columns.
 pub fn results_row(r: &FrequencyResult) -> String {
     format!(
-        "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{},{:.2}",
+        "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{:.2}",
         r.omega,
         r.omega_ratio,
         r.amplitude_nm,
@@ -580,6 +588,10 @@ pub fn results_row(r: &FrequencyResult) -> String {
         r.quasi_static_amplitude_nm,
         r.linear_theory_amplitude_nm
             .map_or(String::new(), |a| format!("{a:.6e}")),
+        r.amplitude_period_sd_nm
+            .map_or(String::new(), |a| format!("{a:.3e}")),
+        r.phase_lag_period_sd_deg
+            .map_or(String::new(), |l| format!("{l:.2}")),
         r.periods_analysed,
         r.steps,
         r.wall_seconds
@@ -587,7 +599,7 @@ pub fn results_row(r: &FrequencyResult) -> String {
 }
 
 /// Header of `results.csv`; units in the names.
-pub const RESULTS_HEADER: &str = "omega_rad_per_s,omega_over_omega1,amplitude_Nm,phase_lag_deg,in_phase_Nm,counteracting_Nm,quasi_static_amplitude_Nm,linear_theory_amplitude_Nm,periods_analysed,steps,wall_seconds";
+pub const RESULTS_HEADER: &str = "omega_rad_per_s,omega_over_omega1,amplitude_Nm,phase_lag_deg,in_phase_Nm,counteracting_Nm,quasi_static_amplitude_Nm,linear_theory_amplitude_Nm,amplitude_period_sd_Nm,phase_lag_period_sd_deg,periods_analysed,steps,wall_seconds";
 
 /// Receives the progress of a sweep from several threads at once.
 pub trait SweepObserver: Sync {
@@ -1025,6 +1037,8 @@ fn run_one(
         counteracting_nm: r.counteracting() * run.width,
         quasi_static_amplitude_nm: quasi_static,
         linear_theory_amplitude_nm: run_case.linear_theory_response().map(|(a, _)| a),
+        amplitude_period_sd_nm: run.tank_moment_spread().map(|(a, _)| a),
+        phase_lag_period_sd_deg: run.tank_moment_spread().map(|(_, l)| l),
         window,
         periods_analysed: r.window.periods,
         steps: run.motion.steps,

@@ -67,7 +67,7 @@ fn run_writes_outputs_and_analyze_agrees() {
         "--omega",
         "8.0",
         "--periods",
-        "2",
+        "3",
         "--out",
         out_dir.to_str().unwrap(),
         "--vtk-every",
@@ -86,21 +86,21 @@ fn run_writes_outputs_and_analyze_agrees() {
     }
     let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
     assert!(series.starts_with("t_s,theta_rad,"));
-    // Gauges and probes: a row every 1 ms of the 1.57 s of motion, elevations near the depth.
+    // Gauges and probes: a row every 1 ms of the 2.36 s of motion, elevations near the depth.
     let gauges = std::fs::read_to_string(out_dir.join("gauges.csv")).unwrap();
     let mut rows = gauges.lines();
     assert_eq!(rows.next(), Some("t_s,gauge_mid_m,probe_floor_Pa"));
     let rows: Vec<Vec<f64>> = rows
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    assert!((rows.len() as i64 - 1571).abs() <= 2, "{} rows", rows.len());
+    assert!((rows.len() as i64 - 2356).abs() <= 2, "{} rows", rows.len());
     assert!(
         rows.iter().all(|r| r[1] > 0.02 && r[1] < 0.06),
         "elevations off"
     );
-    // The VTK index lists every frame: t = 0, 0.3, ..., 1.5 s within 2 periods of 0.785 s.
+    // The VTK index lists every frame: t = 0, 0.3, ..., 2.1 s within 3 periods of 0.785 s.
     let pvd = std::fs::read_to_string(out_dir.join("vtk/fluid.pvd")).unwrap();
-    assert_eq!(pvd.matches("<DataSet").count(), 6, "{pvd}");
+    assert_eq!(pvd.matches("<DataSet").count(), 8, "{pvd}");
     // The measured-signal analysis of the written series gives the run's own result: the same
     // function on the same samples, up to the 10 digits the CSV keeps.
     let analyzed = slosh_ok(&[
@@ -115,6 +115,19 @@ fn run_writes_outputs_and_analyze_agrees() {
     let lag = summary_value(&summary, "phase_lag_deg");
     assert!((summary_value(&analyzed, "moment_amplitude") / amplitude - 1.0).abs() < 1e-5);
     assert!((summary_value(&analyzed, "phase_lag_deg") - lag).abs() < 1e-2);
+    // The two periods analysed give the period-to-period spread, in the summary as the tank's
+    // (per unit width times the case's 0.252 m) and from `analyze` per unit width, which prints
+    // 4 significant digits (5e-4) and the lag's to 1e-3°.
+    let width = slosh::case::Case::paper().tank.width;
+    let amplitude_sd = summary_value(&summary, "amplitude_period_sd_Nm") / width;
+    let lag_sd = summary_value(&summary, "phase_lag_period_sd_deg");
+    assert!(amplitude_sd > 0.0 && lag_sd > 0.0, "{summary}");
+    let analyzed_sd = summary_value(&analyzed, "moment_amplitude_period_sd");
+    assert!(
+        (analyzed_sd / amplitude_sd - 1.0).abs() < 1e-3,
+        "{analyzed}"
+    );
+    assert!((summary_value(&analyzed, "phase_lag_period_sd_deg") - lag_sd).abs() < 1e-2);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

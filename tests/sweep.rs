@@ -181,6 +181,23 @@ fn report_rebuilds_every_figure() {
             "ω = {omega}: {written} vs {expected}"
         );
     }
+    // The period-to-period spread: in every row that analysed more than one period, a
+    // standard deviation, so not negative and below the amplitude itself.
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    for row in results.lines().skip(1) {
+        let cells: Vec<&str> = row.split(',').collect();
+        let periods: usize = cells[at("periods_analysed")].parse().unwrap();
+        let amplitude: Real = cells[at("amplitude_Nm")].parse().unwrap();
+        let sd: Option<Real> = cells[at("amplitude_period_sd_Nm")].parse().ok();
+        let lag_sd: Option<Real> = cells[at("phase_lag_period_sd_deg")].parse().ok();
+        if periods > 1 {
+            let (sd, lag_sd) = (sd.unwrap(), lag_sd.unwrap());
+            assert!((0.0..amplitude).contains(&sd) && lag_sd >= 0.0, "{row}");
+        } else {
+            assert!(sd.is_none() && lag_sd.is_none(), "{row}");
+        }
+    }
     for name in ["amplitude", "phase_lag"] {
         let svg = std::fs::read_to_string(figures.join(format!("{name}.svg"))).unwrap();
         assert!(
