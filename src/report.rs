@@ -94,10 +94,12 @@ struct Dashed {
     widens_range: bool,
 }
 
-/// One simulated series of a chart: its legend label and points.
+/// One simulated series of a chart: its legend label and points, and error bars (x, low, high)
+/// where the points have a spread to show.
 struct SphPoints {
     label: String,
     points: Vec<(Real, Real)>,
+    bars: Vec<(Real, Real, Real)>,
 }
 
 /// The marker shape of an SPH series.
@@ -154,10 +156,17 @@ impl Figure for Chart<'_> {
         DB::ErrorType: 'static,
     {
         area.fill(&WHITE).map_err(|e| e.to_string())?;
+        let bar_ends: Vec<(Real, Real)> = self
+            .sph
+            .iter()
+            .flat_map(|s| s.bars.iter())
+            .flat_map(|&(x, low, high)| [(x, low), (x, high)])
+            .collect();
         let all = self
             .sph
             .iter()
             .flat_map(|s| s.points.iter())
+            .chain(&bar_ends)
             .chain(&self.reference)
             .chain(self.line.iter().flat_map(|(_, l)| l.iter()))
             .chain(
@@ -215,8 +224,34 @@ impl Figure for Chart<'_> {
                 .label(*label)
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], GREEN.stroke_width(2)));
         }
+        let bars_label = "bars: ± s.d. of the single periods";
+        let labelled_bars = self.sph.iter().position(|s| !s.bars.is_empty());
         for (k, series) in self.sph.iter().enumerate() {
             let (colour, marker) = SPH_STYLES[k % SPH_STYLES.len()];
+            let bars = chart
+                .draw_series(
+                    series
+                        .bars
+                        .iter()
+                        .map(|&(x, low, high)| PathElement::new([(x, low), (x, high)], colour)),
+                )
+                .map_err(|e| e.to_string())?;
+            if labelled_bars == Some(k) {
+                bars.label(bars_label).legend(move |(x, y)| {
+                    PathElement::new([(x + 10, y - 6), (x + 10, y + 6)], colour)
+                });
+            }
+            let caps = series
+                .bars
+                .iter()
+                .flat_map(|&(x, low, high)| [(x, low), (x, high)]);
+            chart
+                .draw_series(
+                    caps.map(|end| {
+                        EmptyElement::at(end) + PathElement::new([(-3, 0), (3, 0)], colour)
+                    }),
+                )
+                .map_err(|e| e.to_string())?;
             chart
                 .draw_series(LineSeries::new(
                     series.points.iter().cloned(),
@@ -274,6 +309,10 @@ impl Figure for Chart<'_> {
         for series in &self.sph {
             drawn.push(&series.points);
             labels.push(&series.label);
+        }
+        if labelled_bars.is_some() {
+            drawn.push(&bar_ends);
+            labels.push(bars_label);
         }
         if !self.reference.is_empty() {
             // Each triangle on its own, not joined.
@@ -411,16 +450,28 @@ pub fn sph_model_label(case: &Case) -> String {
     parts.join(", ")
 }
 
-/// Each series' (x, y) points of its results.
+/// Each series' (x, y) points of its results, with a bar of ± `spread` about y where it gives
+/// one (the period-to-period standard deviation).
 fn series_points(
     sweeps: &[SweepSeries],
     point: impl Fn(&FrequencyResult) -> (Real, Real),
+    spread: impl Fn(&FrequencyResult) -> Option<Real>,
 ) -> Vec<SphPoints> {
     sweeps
         .iter()
         .map(|s| SphPoints {
             label: s.label.to_string(),
             points: s.results.iter().map(&point).collect(),
+            bars: s
+                .results
+                .iter()
+                .filter_map(|r| {
+                    let (x, y) = point(r);
+                    spread(r)
+                        .filter(|d| d.is_finite() && *d > 0.0)
+                        .map(|d| (x, y - d, y + d))
+                })
+                .collect(),
         })
         .collect()
 }
@@ -457,7 +508,11 @@ pub fn draw_response_figures(
             title: "Moment amplitude (first harmonic), cf. paper fig. 7",
             x_label: "ω (rad/s)",
             y_label: "moment amplitude (N·m)",
-            sph: series_points(sweeps, |r| (r.omega, r.amplitude_nm)),
+            sph: series_points(
+                sweeps,
+                |r| (r.omega, r.amplitude_nm),
+                |r| r.amplitude_period_sd_nm,
+            ),
             reference: reference.points.iter().map(|p| (p[0], p[1])).collect(),
             line: Some(("quasi-static", quasi_static)),
             dashed: linear.as_ref().map(|l| Dashed {
@@ -476,7 +531,11 @@ pub fn draw_response_figures(
             title: "Phase lag of the moment behind the roll, cf. paper fig. 6",
             x_label: "ω (rad/s)",
             y_label: "phase lag (degrees)",
-            sph: series_points(sweeps, |r| (r.omega, r.phase_lag_deg)),
+            sph: series_points(
+                sweeps,
+                |r| (r.omega, r.phase_lag_deg),
+                |r| r.phase_lag_period_sd_deg,
+            ),
             reference: reference.points.iter().map(|p| (p[0], p[2])).collect(),
             line: None,
             dashed: linear.map(|l| Dashed {
@@ -495,7 +554,7 @@ pub fn draw_response_figures(
             title: "Phase diagram, cf. paper fig. 8",
             x_label: "M·cos φ, in phase with the roll (N·m)",
             y_label: "M·sin φ, counteracting (N·m)",
-            sph: series_points(sweeps, |r| (r.in_phase_nm, r.counteracting_nm)),
+            sph: series_points(sweeps, |r| (r.in_phase_nm, r.counteracting_nm), |_| None),
             reference: reference
                 .points
                 .iter()
@@ -531,6 +590,7 @@ pub fn draw_comparison(
             sph: vec![SphPoints {
                 label: "SPH (slosh)".to_string(),
                 points: simulated.to_vec(),
+                bars: Vec::new(),
             }],
             reference: measured.to_vec(),
             line: None,
