@@ -1052,10 +1052,9 @@ impl slosh::sweep::SweepObserver for SweepBars {
         let how = if computed { "computed" } else { "already done" };
         self.multi.suspend(|| {
             say!(
-                "ω = {} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
+                "ω = {} rad/s: {} ({how})",
                 result.omega,
-                result.amplitude_nm,
-                result.phase_lag_deg
+                response_text(result)
             )
         });
     }
@@ -1166,13 +1165,26 @@ impl slosh::sweep::SweepObserver for StudyBars {
         let how = if computed { "computed" } else { "already done" };
         self.overall.suspend(|| {
             say!(
-                "{}, ω = {} rad/s: amplitude {:.4} N·m, phase lag {:.1}° ({how})",
+                "{}, ω = {} rad/s: {} ({how})",
                 self.label,
                 result.omega,
-                result.amplitude_nm,
-                result.phase_lag_deg
+                response_text(result)
             )
         });
+    }
+}
+
+/// "amplitude A N·m, phase lag φ°", with the single periods' standard deviations where measured.
+fn response_text(result: &slosh::sweep::FrequencyResult) -> String {
+    match (result.amplitude_period_sd_nm, result.phase_lag_period_sd_deg) {
+        (Some(amplitude_sd), Some(lag_sd)) => format!(
+            "amplitude {:.4} N·m, phase lag {:.1}°; from period to period ± {amplitude_sd:.4} N·m, ± {lag_sd:.1}° over {} periods",
+            result.amplitude_nm, result.phase_lag_deg, result.periods_analysed
+        ),
+        _ => format!(
+            "amplitude {:.4} N·m, phase lag {:.1}°",
+            result.amplitude_nm, result.phase_lag_deg
+        ),
     }
 }
 
