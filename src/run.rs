@@ -311,10 +311,13 @@ pub fn run_settled(
         },
         Err(error) => return Err(error.into()),
     };
-    // The single periods are analysed as the window was, so they cannot fail where it did
-    // not; a lag-less response has no lag to spread.
+    // The single periods are analysed as the window was. Should one still fail (a reference
+    // that moves in only part of the window), the spread is not measured: the run's result
+    // stands without it. A lag-less response has no lag to spread.
     let spread = if response.phase_lag.is_finite() {
-        period_spread(times, references, moments, omega, window)?
+        period_spread(times, references, moments, omega, window)
+            .ok()
+            .flatten()
     } else {
         None
     };
