@@ -129,7 +129,7 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
 }
 
 #[test]
-#[ignore = "slow (~85 min on 2 cores at dp = 2.0 mm); not measured yet"]
+#[ignore = "fails at dp = 2.0 mm (measured 2026-12-23, 93 min beside other jobs): 0.9953 of the quasi-static moment at 6° (within 1%, lag 0.17°) but 0.974 at 0.5° (bound 2%, lag 1.65°); at 2.8 mm 0.9898 and 0.970, at 5 mm 0.974 and 0.956"]
 fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_2_0_mm() {
     check_quasi_static_of(&recommended_model(0.002));
 }
