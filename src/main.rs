@@ -786,19 +786,23 @@ fn analyze(
     say!("phase_reference = \"{}\"", reference.name());
     say!("in_phase = {:.6e}", r.in_phase());
     say!("counteracting = {:.6e}", r.counteracting());
-    let spread = period_spread(
+    match period_spread(
         &signal.times,
         &signal.angles,
         &signal.moments,
         omega,
         window,
-    )?;
-    if let Some(spread) = spread {
-        say!("moment_amplitude_period_sd = {:.3e}", spread.amplitude);
-        say!(
-            "phase_lag_period_sd_deg = {:.3}",
-            spread.phase_lag.to_degrees()
-        );
+    ) {
+        Ok(Some(spread)) => {
+            say!("moment_amplitude_period_sd = {:.3e}", spread.amplitude);
+            say!(
+                "phase_lag_period_sd_deg = {:.3}",
+                spread.phase_lag.to_degrees()
+            );
+        }
+        Ok(None) => {}
+        // The window's own result above stands; only its spread could not be measured.
+        Err(error) => eprintln!("note: no period-to-period spread: {error}"),
     }
     Ok(())
 }

@@ -188,16 +188,23 @@ fn report_rebuilds_every_figure() {
     for row in results.lines().skip(1) {
         let cells: Vec<&str> = row.split(',').collect();
         let periods: usize = cells[at("periods_analysed")].parse().unwrap();
-        let amplitude: Real = cells[at("amplitude_Nm")].parse().unwrap();
+        let amplitude_nm: Real = cells[at("amplitude_Nm")].parse().unwrap();
         let sd: Option<Real> = cells[at("amplitude_period_sd_Nm")].parse().ok();
         let lag_sd: Option<Real> = cells[at("phase_lag_period_sd_deg")].parse().ok();
         if periods > 1 {
             let (sd, lag_sd) = (sd.unwrap(), lag_sd.unwrap());
-            assert!((0.0..amplitude).contains(&sd) && lag_sd >= 0.0, "{row}");
+            assert!((0.0..amplitude_nm).contains(&sd) && lag_sd >= 0.0, "{row}");
         } else {
             assert!(sd.is_none() && lag_sd.is_none(), "{row}");
         }
     }
+    // The figures draw those spreads as bars, named in the legend.
+    let spreads = results.lines().skip(1).any(|row| {
+        let cells: Vec<&str> = row.split(',').collect();
+        cells[at("amplitude_period_sd_Nm")].parse::<Real>().is_ok()
+    });
+    assert!(spreads, "no row with a spread: {results}");
+    assert!(amplitude.contains("bars: ± s.d. of the single periods"));
     for name in ["amplitude", "phase_lag"] {
         let svg = std::fs::read_to_string(figures.join(format!("{name}.svg"))).unwrap();
         assert!(
