@@ -647,8 +647,8 @@ mod tests {
         times
     }
 
-    /// Uneven samples of 0.3 + A_k sin(ωt − φ_k) in period k of 2π/ω, k = 0, 1, ..., and of
-    /// the roll sin ωt, out to `periods` periods.
+    /// Uneven samples of 0.3 + A_k sin(ωt − φ_k) in period k of 2π/ω, one period per entry of
+    /// `amplitudes` and `lags`, and of the roll sin ωt.
     fn piecewise_response(
         omega: Real,
         amplitudes: &[Real],

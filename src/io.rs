@@ -442,6 +442,7 @@ impl RunSummary {
     pub fn finished(result: &RunResult, omega: Real, wall_seconds: Real) -> Self {
         let r = &result.response;
         let has_phase = r.phase_lag.is_finite();
+        let spread = result.tank_moment_spread();
         let phase = |value: Real| has_phase.then_some(value);
         Self {
             slosh_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -458,8 +459,8 @@ impl RunSummary {
             }),
             in_phase: phase(r.in_phase() * result.width),
             counteracting: phase(r.counteracting() * result.width),
-            amplitude_period_sd: result.tank_moment_spread().map(|(a, _)| a),
-            phase_lag_period_sd_deg: result.tank_moment_spread().map(|(_, l)| l),
+            amplitude_period_sd: spread.map(|(a, _)| a),
+            phase_lag_period_sd_deg: spread.map(|(_, l)| l),
             analysis_start_s: Some(r.window.start),
             analysis_end_s: Some(r.window.end),
             analysis_periods: Some(r.window.periods),

@@ -1028,6 +1028,7 @@ fn run_one(
         }
     }
     let r = &run.response;
+    let spread = run.tank_moment_spread();
     let result = FrequencyResult {
         omega,
         omega_ratio: omega / case.first_sloshing_frequency(),
@@ -1037,8 +1038,8 @@ fn run_one(
         counteracting_nm: r.counteracting() * run.width,
         quasi_static_amplitude_nm: quasi_static,
         linear_theory_amplitude_nm: run_case.linear_theory_response().map(|(a, _)| a),
-        amplitude_period_sd_nm: run.tank_moment_spread().map(|(a, _)| a),
-        phase_lag_period_sd_deg: run.tank_moment_spread().map(|(_, l)| l),
+        amplitude_period_sd_nm: spread.map(|(a, _)| a),
+        phase_lag_period_sd_deg: spread.map(|(_, l)| l),
         window,
         periods_analysed: r.window.periods,
         steps: run.motion.steps,
