@@ -8,6 +8,11 @@
 #   AMPLITUDE=6 SLOSH=target/release/slosh scripts/decay_table.sh out 0.005
 #   WALLS=dummy THREADS=1 scripts/decay_table.sh out 0.0014   (one wall model, one thread: two
 #                                                              such jobs share 2 cores best)
+#   ALPHA=0.04 SPH_EXTRA='wall_slip = "no-slip"' WALLS=dummy scripts/decay_table.sh out 0.0028
+#       (the artificial viscosity's α in place of the case's 0.02, and [sph] lines that replace
+#       the case's line of the same key or are added; several separated by ';')
+#   CASE=cases/paper_dummy_wendland.toml WALLS=dummy scripts/decay_table.sh out 0.0028
+#       (another base case than cases/paper.toml)
 #
 # Cost: about 2 (repulsive) and 4 (dummy) times a 10-period `slosh run` at ω_1 at each dp
 # (19.5 periods and the settling), on 2 cores roughly 6 and 12 minutes at 2.8 mm.
@@ -19,6 +24,9 @@ work=${1:-slosh-decay-table}
 shift || true
 spacings=${*:-0.0028 0.002 0.0014}
 wall_models=${WALLS:-repulsive dummy}
+alpha=${ALPHA:-}
+base_case=${CASE:-cases/paper.toml}
+sph_extra=${SPH_EXTRA:-}
 threads=(${THREADS:+--threads "$THREADS"})
 mkdir -p "$work"
 value() { awk -F' = ' -v key="$1" '$1 == key { print $2; exit }' "$2"; }
@@ -31,8 +39,19 @@ for dp in $spacings; do
         mkdir -p "$dir"
         sed -e "s/^particle_spacing = [0-9.e-]*/particle_spacing = $dp/" \
             -e "s/^boundary_spacing = [0-9.e-]*/boundary_spacing = $boundary/" \
-            -e "s/^\[sph\]/[sph]\nwalls = \"$walls\"/" \
-            cases/paper.toml > "$dir/input.toml"
+            ${alpha:+-e "s/^viscosity_alpha = [0-9.e-]*/viscosity_alpha = $alpha/"} \
+            "$base_case" > "$dir/input.toml"
+        # In [sph]: the wall model and the extra lines after the header, the case's lines of
+        # the same keys dropped.
+        awk -v extra="walls = \"$walls\"${sph_extra:+;$sph_extra}" '
+            BEGIN { n = split(extra, lines, ";")
+                    for (k = 1; k <= n; k++) { key = lines[k]; sub(/ *=.*/, "", key)
+                                               sub(/^ */, "", key); keys[key] = 1 } }
+            /^\[/ { in_sph = ($0 == "[sph]") }
+            { key = $0; sub(/ *=.*/, "", key) }
+            !(in_sph && (key in keys)) { print }
+            $0 == "[sph]" { for (k = 1; k <= n; k++) { line = lines[k]; sub(/^ */, "", line); print line } }
+        ' "$dir/input.toml" > "$dir/input.tmp" && mv "$dir/input.tmp" "$dir/input.toml"
         if ! "$slosh" "${threads[@]}" decay "$dir/input.toml" --amplitude "$amplitude" --out "$dir" \
             > "$dir/decay.log" 2>&1; then
             echo "| $(awk -v d="$dp" 'BEGIN { print d * 1000 }') | $walls | $amplitude | failed: $(tail -n 1 "$dir/decay.log") | | | | | | | |"
