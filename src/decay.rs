@@ -95,9 +95,16 @@ pub enum DecayError {
     /// The simulation failed.
     #[error(transparent)]
     Run(#[from] RunError),
-    /// The free part could not be analysed.
-    #[error("analysing the free decay: {0}")]
-    Analysis(#[from] AnalysisError),
+    /// The free part could not be fitted. The simulated moment is kept, so that
+    /// `write_unfitted` can store it for a look at what the liquid did.
+    #[error("analysing the free decay: {error}")]
+    Analysis {
+        /// Why the fit failed.
+        #[source]
+        error: AnalysisError,
+        /// The run's plan and its moment from the free part's start.
+        run: Box<UnfittedDecay>,
+    },
     /// The output folder cannot be used.
     #[error(transparent)]
     Folder(#[from] crate::folders::FolderError),
@@ -112,6 +119,18 @@ pub enum DecayError {
     /// A figure could not be drawn.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+}
+
+/// A decay run whose free part could not be fitted: its plan and the moment about the roll
+/// axis from the free part's start, as `DecayRun` holds them.
+#[derive(Debug, Clone)]
+pub struct UnfittedDecay {
+    /// The timing and the case as rolled.
+    pub plan: DecayPlan,
+    /// The sample times from the free part's start (s from the start of the motion).
+    pub times: Vec<Real>,
+    /// The moment per unit width about the roll axis at those times (N·m/m).
+    pub moments: Vec<Real>,
 }
 
 /// The timing of a decay run, all times from the start of the motion (s).
@@ -454,13 +473,23 @@ pub fn run_decay(
     let first = motion.times.partition_point(|t| *t < plan.free_start);
     let times = motion.times[first..].to_vec();
     let moments = motion.moments[first..].to_vec();
-    let free = analyse_free_part(
+    let free = match analyse_free_part(
         &times,
         &moments,
         plan.free_start,
         2.0 * PI / plan.omega,
         options.skip_extrema,
-    )?;
+    ) {
+        Ok(free) => free,
+        Err(error) => {
+            let run = Box::new(UnfittedDecay {
+                plan,
+                times,
+                moments,
+            });
+            return Err(DecayError::Analysis { error, run });
+        }
+    };
     let fit = &free.decay;
     let estimates = DampingEstimates::of_case(&plan.case, options.kinematic_viscosity);
     let omega_1 = plan.case.first_sloshing_frequency();
@@ -537,21 +566,7 @@ pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayErro
     crate::folders::write_case_files(out, &run.plan.case)?;
     let (times, moments) = (&run.times, &run.moments);
     let free_start = run.plan.free_start;
-    let duration = times.last().copied().unwrap_or(free_start) - free_start;
-    let wanted = duration * run.plan.omega / (2.0 * PI) * CSV_SAMPLES_PER_PERIOD;
-    let stride = ((times.len() as Real / wanted.max(1.0)).floor() as usize).max(1);
-    let mut text = String::from(DECAY_HEADER);
-    text.push('\n');
-    let n = times.len();
-    for k in (0..n).filter(|k| k % stride == 0 || k + 1 == n) {
-        text.push_str(&format!(
-            "{:.6},{:.6},{:.6e}\n",
-            times[k],
-            times[k] - free_start,
-            moments[k]
-        ));
-    }
-    let csv = write("decay.csv", text)?;
+    let csv = write("decay.csv", series_csv(&run.plan, times, moments))?;
     let toml = toml::to_string(&run.summary).expect("a summary serialises");
     let summary = write(
         "decay.toml",
@@ -603,6 +618,56 @@ pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayErro
         summary,
         figures,
     })
+}
+
+/// decay.csv's text: the free part's moment, about `CSV_SAMPLES_PER_PERIOD` samples per period
+/// of the forcing (every sample when fewer), the last sample always.
+fn series_csv(plan: &DecayPlan, times: &[Real], moments: &[Real]) -> String {
+    let free_start = plan.free_start;
+    let duration = times.last().copied().unwrap_or(free_start) - free_start;
+    let wanted = duration * plan.omega / (2.0 * PI) * CSV_SAMPLES_PER_PERIOD;
+    let stride = ((times.len() as Real / wanted.max(1.0)).floor() as usize).max(1);
+    let mut text = String::from(DECAY_HEADER);
+    text.push('\n');
+    let n = times.len();
+    for k in (0..n).filter(|k| k % stride == 0 || k + 1 == n) {
+        text.push_str(&format!(
+            "{:.6},{:.6},{:.6e}\n",
+            times[k],
+            times[k] - free_start,
+            moments[k]
+        ));
+    }
+    text
+}
+
+/// Writes what a decay without a fit leaves to look at: the case (case.toml) and decay.csv, as
+/// `write_decay` does, into `out`. An earlier run's decay.toml and figures/decay there are
+/// removed, so that the folder holds no fit of another run. Returns decay.csv's path.
+pub fn write_unfitted(out: &Path, run: &UnfittedDecay) -> Result<PathBuf, DecayError> {
+    let _lock = crate::folders::FolderLock::acquire(out)?;
+    let io = |path: &Path| {
+        let path = path.display().to_string();
+        move |error| DecayError::Io { path, error }
+    };
+    let figures = out.join("figures");
+    for stale in [
+        out.join("decay.toml"),
+        figures.join("decay.png"),
+        figures.join("decay.svg"),
+    ] {
+        match std::fs::remove_file(&stale) {
+            Err(error) if error.kind() != std::io::ErrorKind::NotFound => {
+                return Err(io(&stale)(error))
+            }
+            _ => {}
+        }
+    }
+    crate::folders::write_case_files(out, &run.plan.case)?;
+    let path = out.join("decay.csv");
+    let text = series_csv(&run.plan, &run.times, &run.moments);
+    crate::io::write_atomically(&path, text.as_bytes()).map_err(io(&path))?;
+    Ok(path)
 }
 
 #[cfg(test)]

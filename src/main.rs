@@ -702,7 +702,16 @@ fn decay(
     };
     let outcome = slosh::decay::run_decay(&case, options, &mut ProgressOnly(&mut progress));
     bar.finish_and_clear();
-    let run = outcome?;
+    let run = match outcome {
+        Err(slosh::decay::DecayError::Analysis { error, run }) => {
+            let csv = slosh::decay::write_unfitted(out, &run)?;
+            bail!(
+                "analysing the free decay: {error}; the moment of the free part is in {} (no decay.toml written)",
+                csv.display()
+            );
+        }
+        outcome => outcome?,
+    };
     let outputs = slosh::decay::write_decay(out, &run)?;
     let s = &run.summary;
     say!(

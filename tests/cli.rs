@@ -384,3 +384,83 @@ fn bench_times_every_combination_of_kernel_and_diffusion_asked_for() {
     assert!(message.contains("smoothing_ratio"), "{message}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn decay_writes_its_fit_and_a_failed_fit_leaves_the_moment_and_no_fit() {
+    let dir = scratch("decay");
+    let case = case_file(
+        &dir,
+        &[
+            ("particle_spacing", "0.005"),
+            ("boundary_spacing", "0.005"),
+            ("settling_time", "0.2"),
+        ],
+    );
+    let text =
+        std::fs::read_to_string(&case)
+            .unwrap()
+            .replacen("[sph]", "[sph]\nwalls = \"dummy\"", 1);
+    std::fs::write(&case, text).unwrap();
+    let out_dir = dir.join("out");
+    let (case, out) = (case.to_str().unwrap(), out_dir.to_str().unwrap());
+    let printed = slosh_ok(&[
+        "--threads",
+        "1",
+        "decay",
+        case,
+        "--amplitude",
+        "1",
+        "--forced-periods",
+        "2",
+        "--free-periods",
+        "6",
+        "--out",
+        out,
+    ]);
+    assert!(printed.contains("ζ = "), "{printed}");
+    let summary = std::fs::read_to_string(out_dir.join("decay.toml")).unwrap();
+    let parsed: toml::Value = toml::from_str(&summary).expect("decay.toml is valid TOML");
+    let zeta = parsed["damping_ratio"].as_float().unwrap();
+    assert!(zeta > 0.0 && zeta < 1.0, "{summary}");
+    assert!(out_dir.join("figures/decay.png").is_file());
+
+    // The same folder again, with every extremum left out of the fit: the run is kept as
+    // decay.csv, and the earlier run's fit and figure are gone.
+    let failed = slosh(&[
+        "--threads",
+        "1",
+        "decay",
+        case,
+        "--amplitude",
+        "1",
+        "--free-periods",
+        "2",
+        "--skip-extrema",
+        "50",
+        "--out",
+        out,
+    ]);
+    assert!(!failed.status.success());
+    let message = String::from_utf8_lossy(&failed.stderr);
+    assert!(
+        message.contains("analysing the free decay")
+            && message.contains("decay.csv")
+            && message.contains("no decay.toml"),
+        "{message}"
+    );
+    assert!(!out_dir.join("decay.toml").exists());
+    assert!(!out_dir.join("figures/decay.png").exists());
+    assert!(!out_dir.join("figures/decay.svg").exists());
+    let series = std::fs::read_to_string(out_dir.join("decay.csv")).unwrap();
+    let mut lines = series.lines();
+    assert_eq!(lines.next(), Some(slosh::decay::DECAY_HEADER));
+    // The free part of this run: 2 periods of 2π/ω_1 after the stop.
+    let last_free: f64 = lines
+        .last()
+        .and_then(|l| l.split(',').nth(1))
+        .and_then(|t| t.parse().ok())
+        .unwrap();
+    let period = 2.0 * std::f64::consts::PI / slosh::case::Case::paper().first_sloshing_frequency();
+    assert!((last_free - 2.0 * period).abs() < 0.01, "{last_free}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
