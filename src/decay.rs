@@ -11,7 +11,9 @@ use crate::analysis::{
     decay_extrema, fit_extrema, moving_average, AnalysisError, Extrema, FreeDecay,
 };
 use crate::case::{Case, CaseError};
-use crate::linear_theory::{bulk_damping_ratio, laminar_damping, LaminarDamping};
+use crate::linear_theory::{
+    bulk_damping_ratio, laminar_damping, viscous_long_wave, LaminarDamping, ViscousLongWave,
+};
 use crate::motion::{Stop, TankMotion};
 use crate::run::{run_prescribed, settle, Observer, RunError};
 use crate::solver::Simulation;
@@ -273,6 +275,20 @@ pub struct DampingEstimates {
     /// The bulk ζ of half that viscosity, α h c_s / 16: the Π term acts on approaching pairs
     /// only (tests/wall_slip.rs measures this half).
     pub bulk_artificial_approaching_only: Real,
+    /// ζ of a no-slip bottom's layer of the artificial viscosity α h c_s / 8, of any thickness
+    /// against the depth (`linear_theory::viscous_long_wave`): what the artificial viscosity
+    /// would damp if the bottom held the liquid (`sph.wall_slip = "no-slip"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_slip_bottom_artificial: Option<Real>,
+    /// The damped over the inviscid ω_1 with that layer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_slip_bottom_artificial_frequency_ratio: Option<Real>,
+    /// ζ of the same layer with half that viscosity, α h c_s / 16.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_slip_bottom_artificial_approaching_only: Option<Real>,
+    /// The damped over the inviscid ω_1 with that layer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_slip_bottom_artificial_approaching_only_frequency_ratio: Option<Real>,
 }
 
 impl DampingEstimates {
@@ -282,6 +298,10 @@ impl DampingEstimates {
         let LaminarDamping { bottom, side_walls } = laminar_damping(b, h, kinematic_viscosity);
         let artificial =
             case.sph.viscosity_alpha * case.smoothing_length() * case.sph.sound_speed / 8.0;
+        let layer = viscous_long_wave(b, h, artificial);
+        let half_layer = viscous_long_wave(b, h, 0.5 * artificial);
+        let zeta = |wave: Option<ViscousLongWave>| wave.map(|w| w.damping_ratio);
+        let ratio = |wave: Option<ViscousLongWave>| wave.map(|w| w.frequency_ratio);
         Self {
             kinematic_viscosity_m2_per_s: kinematic_viscosity,
             laminar_bottom: bottom,
@@ -290,6 +310,10 @@ impl DampingEstimates {
             artificial_viscosity_m2_per_s: artificial,
             bulk_artificial: bulk_damping_ratio(b, h, artificial),
             bulk_artificial_approaching_only: bulk_damping_ratio(b, h, 0.5 * artificial),
+            no_slip_bottom_artificial: zeta(layer),
+            no_slip_bottom_artificial_frequency_ratio: ratio(layer),
+            no_slip_bottom_artificial_approaching_only: zeta(half_layer),
+            no_slip_bottom_artificial_approaching_only_frequency_ratio: ratio(half_layer),
         }
     }
 }

@@ -9,6 +9,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod case;
+pub mod complex;
 pub mod csv;
 pub mod decay;
 #[cfg(feature = "mpi")]

@@ -9,6 +9,7 @@
 //! counter-clockwise, as in the project's conventions. Inviscid, irrotational, linear in θ:
 //! no damping, so K is real and infinite at the antisymmetric sloshing frequencies ω_n.
 
+use crate::complex::Complex;
 use crate::{Real, GRAVITY};
 use std::f64::consts::PI;
 
@@ -213,6 +214,84 @@ pub fn bulk_damping_ratio(breadth: Real, depth: Real, kinematic_viscosity: Real)
     let k = PI / breadth;
     let omega = crate::geometry::sloshing_frequency(1, breadth, depth);
     2.0 * kinematic_viscosity * k * k / omega
+}
+
+/// The first antisymmetric mode as a long wave over a no-slip bottom (`viscous_long_wave`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViscousLongWave {
+    /// ζ = σ/|ω|: the amplitude decays as e^{−σt}.
+    pub damping_ratio: Real,
+    /// The damped frequency over the inviscid ω_1, Re ω/ω_1 (0 when the mode is overdamped).
+    pub frequency_ratio: Real,
+    /// The decay rate σ (1/s).
+    pub decay_rate: Real,
+}
+
+/// The first antisymmetric mode of a 2D rectangular tank (breadth B, depth h) as a linear long
+/// wave in a liquid of kinematic viscosity ν over a no-slip bottom, the bottom's viscous layer
+/// of any thickness against the depth (the side walls and the bulk's own dissipation are left
+/// out). `laminar_damping`'s thin Stokes layer is the limit ν → 0; here the layer may fill the
+/// depth, as the artificial viscosity's does (ν = α h c_s/8 = 2.3·10⁻⁴ m²/s at the paper's
+/// resolution: √(2ν/ω) = 13 mm in 30 mm of liquid).
+///
+/// Derived here from the linearised long-wave equations with the vertical viscous stress
+/// (Landau & Lifshitz, *Fluid Mechanics*, §24, for the oscillating layer): u_t = −g η_x + ν
+/// u_zz, with u = 0 on the bottom z = 0 and u_z = 0 at the surface z = h. For e^{−iωt},
+/// u = (g η_x/(iω)) [1 − cosh(m(h − z))/cosh(mh)] with m² = −iω/ν, whose depth mean is
+/// (g η_x/(iω)) (1 − tanh(mh)/(mh)). With η_t + h ū_x = 0 and η ∝ cos(k(x + B/2)), k = π/B:
+/// ω² = g h k² (1 − tanh(mh)/(mh)). The inviscid factor g h k² is replaced by the linear
+/// ω_1² = g k tanh(kh), so that ν → 0 gives ω_1 back. Solved for the complex root
+/// ω = ω_d − iσ by iterating ω ← ω_1 √(1 − tanh(mh)/(mh)) from ω_1.
+/// - Thin layer (δ_s = √(2ν/ω) ≪ h): tanh(mh)/(mh) → (1 + i) δ_s/(2h), so
+///   ζ = δ_s/(4h) and ω_d = ω_1 (1 − δ_s/(4h)): `laminar_damping`'s bottom share as kh → 0.
+/// - Thick layer (ν → ∞): σ = g h³ k²/(3ν), the decay of a thin film by lubrication theory.
+///
+/// `None` if ν, B or h is not positive or the iteration does not settle.
+pub fn viscous_long_wave(
+    breadth: Real,
+    depth: Real,
+    kinematic_viscosity: Real,
+) -> Option<ViscousLongWave> {
+    if !(breadth > 0.0 && depth > 0.0 && kinematic_viscosity > 0.0) {
+        return None;
+    }
+    let omega_1 = crate::geometry::sloshing_frequency(1, breadth, depth);
+    let mut omega = Complex::new(omega_1, 0.0);
+    for _ in 0..1000 {
+        // m h with m² = −iω/ν.
+        let mh = (Complex::new(omega.im, -omega.re).scale(1.0 / kinematic_viscosity))
+            .sqrt()
+            .scale(depth);
+        let next = one_minus_tanh_ratio(mh).sqrt().scale(omega_1);
+        let settled = (next - omega).abs() <= 1e-13 * next.abs();
+        omega = next;
+        if settled {
+            let decay_rate = -omega.im;
+            return Some(ViscousLongWave {
+                damping_ratio: decay_rate / omega.abs(),
+                frequency_ratio: omega.re / omega_1,
+                decay_rate,
+            });
+        }
+    }
+    None
+}
+
+/// 1 − tanh(z)/z, by its Taylor series z²/3 − 2z⁴/15 + 17z⁶/315 − 62z⁸/2835 (Abramowitz &
+/// Stegun 4.5.64) for |z| < 0.05, where the difference would lose its digits (the next term is
+/// below 1e-11 of the first there), directly above.
+fn one_minus_tanh_ratio(z: Complex) -> Complex {
+    if z.abs() < 0.05 {
+        let z2 = z * z;
+        let series = [1.0 / 3.0, -2.0 / 15.0, 17.0 / 315.0, -62.0 / 2835.0];
+        let mut sum = Complex::ZERO;
+        for coefficient in series.iter().rev() {
+            sum = (sum + Complex::new(*coefficient, 0.0)) * z2;
+        }
+        sum
+    } else {
+        Complex::new(1.0, 0.0) - z.tanh() * z.recip()
+    }
 }
 
 #[cfg(test)]
@@ -474,5 +553,55 @@ mod tests {
         // The paper's shallow tank: the bottom dominates.
         let shallow = laminar_damping(b, 0.03, nu);
         assert!(shallow.bottom > 100.0 * shallow.side_walls, "{shallow:?}");
+    }
+
+    #[test]
+    fn the_viscous_long_wave_tends_to_the_stokes_layer_and_to_lubrication() {
+        let (b, h) = (0.64, 0.03);
+        let k = PI / b;
+        // Thin layer, ν = 1e-9 (δ_s/h = 0.001): the energy method's bottom share. The long wave
+        // leaves out the dispersion of the layer's velocity, so they differ by the factor
+        // 2kh/sinh(2kh) (0.986 here) and by the next order in δ_s/h; 0.5% covers the second.
+        let nu = 1e-9;
+        let thin = viscous_long_wave(b, h, nu).unwrap();
+        let two_kh = 2.0 * k * h;
+        let stokes = laminar_damping(b, h, nu).bottom * two_kh.sinh() / two_kh;
+        assert!(
+            (thin.damping_ratio / stokes - 1.0).abs() < 5e-3,
+            "{thin:?} against {stokes}"
+        );
+        // …with the frequency lowered by as much as the damping (within the same order).
+        assert!(
+            ((1.0 - thin.frequency_ratio) / thin.damping_ratio - 1.0).abs() < 5e-3,
+            "{thin:?}"
+        );
+        // Thick layer, ν = 1 m²/s: the film's lubrication decay g h³ k²/(3ν) with
+        // g h k² = ω_1²; the next order is (h²ω/ν)², far below 1e-4.
+        let omega_1 = crate::geometry::sloshing_frequency(1, b, h);
+        let thick = viscous_long_wave(b, h, 1.0).unwrap();
+        let lubrication = omega_1 * omega_1 * h * h / 3.0;
+        assert!(
+            (thick.decay_rate / lubrication - 1.0).abs() < 1e-4,
+            "{thick:?} against {lubrication}"
+        );
+        assert!(thick.frequency_ratio.abs() < 1e-9, "{thick:?}");
+        assert_eq!(viscous_long_wave(b, h, 0.0), None);
+        assert_eq!(viscous_long_wave(b, -h, 1e-6), None);
+    }
+
+    #[test]
+    fn one_minus_the_tanh_ratio_is_continuous_where_its_series_takes_over() {
+        // At |z| = 0.05 the series' next term is about 1e-12 of the value and the direct
+        // difference loses about 1e-13 to cancellation: the two agree within 1e-10.
+        for angle in [0.0, 0.7, 1.6, -2.4] {
+            let z = Complex::new(0.05 * f64::cos(angle), 0.05 * f64::sin(angle));
+            let series =
+                one_minus_tanh_ratio(Complex::new(z.re * (1.0 - 1e-12), z.im * (1.0 - 1e-12)));
+            let direct = Complex::new(1.0, 0.0) - z.tanh() * z.recip();
+            assert!(
+                (series - direct).abs() < 1e-10 * direct.abs(),
+                "{z:?}: {series:?} against {direct:?}"
+            );
+        }
     }
 }

@@ -715,7 +715,7 @@ fn decay(
     let outputs = slosh::decay::write_decay(out, &run)?;
     let s = &run.summary;
     say!(
-        "decay ({} walls, dp = {} m): ω_d = {:.4} rad/s ({:.4} ω_1), δ = {:.4}, ζ = {:.5} over {} extrema; laminar ζ = {:.5}, artificial-viscosity bulk ζ = {:.5} (α h c_s/8) or {:.5} (/16); {:.0} s",
+        "decay ({} walls, dp = {} m): ω_d = {:.4} rad/s ({:.4} ω_1), δ = {:.4}, ζ = {:.5} over {} extrema; laminar ζ = {:.5}, artificial-viscosity bulk ζ = {:.5} (α h c_s/8) or {:.5} (/16), with a no-slip bottom's layer of it {} (/8) or {} (/16); {:.0} s",
         s.walls,
         s.particle_spacing_m,
         s.damped_frequency_rad_per_s,
@@ -726,6 +726,8 @@ fn decay(
         s.estimates.laminar,
         s.estimates.bulk_artificial,
         s.estimates.bulk_artificial_approaching_only,
+        optional_ratio(s.estimates.no_slip_bottom_artificial),
+        optional_ratio(s.estimates.no_slip_bottom_artificial_approaching_only),
         s.wall_seconds
     );
     say!("results: {}", outputs.csv.display());
@@ -734,6 +736,11 @@ fn decay(
         say!("figure: {}", file.display());
     }
     Ok(())
+}
+
+/// A damping ratio to 5 decimals, or "–" where the estimate has none.
+fn optional_ratio(value: Option<Real>) -> String {
+    value.map_or_else(|| "–".to_string(), |v| format!("{v:.5}"))
 }
 
 /// An observer that only reports progress.

@@ -31,6 +31,7 @@ pub mod coupled;
 
 use crate::analysis::wrap_phase;
 use crate::case::Case;
+pub use crate::complex::Complex;
 use crate::sweep::{FrequencyResult, SweepError, SweepFolder};
 use crate::Real;
 use std::f64::consts::PI;
@@ -119,70 +120,6 @@ impl Scaling {
     /// Factor from the simulated tank's moment to the ship's: tanks × λ⁴.
     pub fn moment_factor(&self) -> Real {
         self.tanks as Real * self.tank_scale.powi(4)
-    }
-}
-
-/// A complex number (re + i·im), just what the roll equation needs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Complex {
-    /// Real part.
-    pub re: Real,
-    /// Imaginary part.
-    pub im: Real,
-}
-
-impl Complex {
-    /// Zero.
-    pub const ZERO: Complex = Complex { re: 0.0, im: 0.0 };
-
-    /// re + i·im.
-    pub fn new(re: Real, im: Real) -> Self {
-        Self { re, im }
-    }
-
-    /// Modulus |z|.
-    pub fn abs(self) -> Real {
-        self.re.hypot(self.im)
-    }
-
-    /// Argument arg z in (−π, π].
-    pub fn arg(self) -> Real {
-        self.im.atan2(self.re)
-    }
-
-    /// z times a real factor.
-    pub fn scale(self, factor: Real) -> Self {
-        Self::new(self.re * factor, self.im * factor)
-    }
-
-    /// 1/z.
-    pub fn recip(self) -> Self {
-        let norm = self.re * self.re + self.im * self.im;
-        Self::new(self.re / norm, -self.im / norm)
-    }
-}
-
-impl std::ops::Add for Complex {
-    type Output = Complex;
-    fn add(self, other: Complex) -> Complex {
-        Complex::new(self.re + other.re, self.im + other.im)
-    }
-}
-
-impl std::ops::Sub for Complex {
-    type Output = Complex;
-    fn sub(self, other: Complex) -> Complex {
-        Complex::new(self.re - other.re, self.im - other.im)
-    }
-}
-
-impl std::ops::Mul for Complex {
-    type Output = Complex;
-    fn mul(self, other: Complex) -> Complex {
-        Complex::new(
-            self.re * other.re - self.im * other.im,
-            self.re * other.im + self.im * other.re,
-        )
     }
 }
 

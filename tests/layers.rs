@@ -30,11 +30,17 @@ const LAYERS: &[Layer] = &[
         modules: &["csv"],
         may_import: Some(&[]),
     },
-    // The tank's shape and motion.
+    // Complex numbers for the linear theories.
+    Layer {
+        name: "numbers",
+        modules: &["complex"],
+        may_import: Some(&[]),
+    },
+    // The tank's shape and motion, and its linear theory.
     Layer {
         name: "tank",
         modules: &["geometry", "linear_theory", "motion"],
-        may_import: Some(&["inputs"]),
+        may_import: Some(&["inputs", "numbers"]),
     },
     // The case file: the tank, the liquid, the model's choices (the kernel shape from the SPH
     // core among them), the motion.
@@ -95,6 +101,7 @@ const LAYERS: &[Layer] = &[
         may_import: Some(&[
             "sph",
             "inputs",
+            "numbers",
             "tank",
             "case",
             "walls",
