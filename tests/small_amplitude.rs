@@ -135,7 +135,7 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
 }
 
 #[test]
-#[ignore = "slow (~35 min on 2 cores at dp = 2.8 mm); passes: 0.962, 0.981 and 0.983 of linear theory, lags 4.3°, −1.5° and 0.2°, at 0.8, 1.4 and 2.0 rad/s, measured by `slosh sweep` with these windows (docs/fidelity.md)"]
+#[ignore = "slow (223 s on 2 cores of an idle machine, 2026-12-24; earlier ~35 min beside other jobs); run as a test 2026-12-24 and passes: 0.9620, 0.9814 and 0.9830 of linear theory, lags 4.34°, −1.54° and 0.23°, at 0.8, 1.4 and 2.0 rad/s, as `slosh sweep` gave in these windows (docs/fidelity.md)"]
 fn at_half_a_degree_below_resonance_the_recommended_model_follows_linear_theory() {
     // The 5% and 5° below 0.8 ω_1, for the model docs/fidelity.md recommends for small
     // angles, at the resolution its case file gives (2.8 mm).
