@@ -13,6 +13,8 @@
 #       the case's line of the same key or are added; several separated by ';')
 #   CASE=cases/paper_dummy_wendland.toml WALLS=dummy scripts/decay_table.sh out 0.0028
 #       (another base case than cases/paper.toml)
+#   DECAY_ARGS='--skip-extrema 0' scripts/decay_table.sh out 0.0028
+#       (more options of `slosh decay`, separated by spaces)
 #
 # Cost: about 2 (repulsive) and 4 (dummy) times a 10-period `slosh run` at ω_1 at each dp
 # (19.5 periods and the settling), on 2 cores roughly 6 and 12 minutes at 2.8 mm.
@@ -27,11 +29,12 @@ wall_models=${WALLS:-repulsive dummy}
 alpha=${ALPHA:-}
 base_case=${CASE:-cases/paper.toml}
 sph_extra=${SPH_EXTRA:-}
+read -r -a decay_args <<< "${DECAY_ARGS:-}"
 threads=(${THREADS:+--threads "$THREADS"})
 mkdir -p "$work"
 value() { awk -F' = ' -v key="$1" '$1 == key { print $2; exit }' "$2"; }
-echo "| dp (mm) | walls | θa (°) | ω_d (rad/s) | ω_d/ω_1 | ζ | extrema fitted | laminar ζ | bulk ζ, α h c_s/8 | bulk ζ, α h c_s/16 | wall s |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| dp (mm) | walls | θa (°) | ω_d (rad/s) | ω_d/ω_1 | ζ | extrema fitted | laminar ζ | bulk ζ, α h c_s/8 | bulk ζ, α h c_s/16 | no-slip bottom ζ, α h c_s/8 | no-slip bottom ζ, α h c_s/16 | wall s |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for dp in $spacings; do
     boundary=$(awk -v dp="$dp" 'BEGIN { printf "%.6g", dp * 3.0 / 2.8 }')
     for walls in $wall_models; do
@@ -53,16 +56,20 @@ for dp in $spacings; do
             $0 == "[sph]" { for (k = 1; k <= n; k++) { line = lines[k]; sub(/^ */, "", line); print line } }
         ' "$dir/input.toml" > "$dir/input.tmp" && mv "$dir/input.tmp" "$dir/input.toml"
         if ! "$slosh" "${threads[@]}" decay "$dir/input.toml" --amplitude "$amplitude" --out "$dir" \
+            ${decay_args[@]+"${decay_args[@]}"} \
             > "$dir/decay.log" 2>&1; then
-            echo "| $(awk -v d="$dp" 'BEGIN { print d * 1000 }') | $walls | $amplitude | failed: $(tail -n 1 "$dir/decay.log") | | | | | | | |"
+            echo "| $(awk -v d="$dp" 'BEGIN { print d * 1000 }') | $walls | $amplitude | failed: $(tail -n 1 "$dir/decay.log") | | | | | | | | | |"
             continue
         fi
         t="$dir/decay.toml"
-        printf '| %s | %s | %s | %.4f | %.4f | %.4f | %s | %.5f | %.5f | %.5f | %.0f |\n' \
+        printf '| %s | %s | %s | %.4f | %.4f | %.4f | %s | %.5f | %.5f | %.5f | %s | %s | %.0f |\n' \
             "$(awk -v d="$dp" 'BEGIN { print d * 1000 }')" "$walls" "$amplitude" \
             "$(value damped_frequency_rad_per_s "$t")" "$(value damped_over_linear "$t")" \
             "$(value damping_ratio "$t")" "$(value extrema_fitted "$t")" \
             "$(value laminar "$t")" "$(value bulk_artificial "$t")" \
-            "$(value bulk_artificial_approaching_only "$t")" "$(value wall_seconds "$t")"
+            "$(value bulk_artificial_approaching_only "$t")" \
+            "$(value no_slip_bottom_artificial "$t" | awk '{ printf "%.5f", $1 } END { if (NR == 0) printf "–" }')" \
+            "$(value no_slip_bottom_artificial_approaching_only "$t" | awk '{ printf "%.5f", $1 } END { if (NR == 0) printf "–" }')" \
+            "$(value wall_seconds "$t")"
     done
 done
