@@ -577,20 +577,15 @@ pub struct DecayOutputs {
 pub fn write_decay(out: &Path, run: &DecayRun) -> Result<DecayOutputs, DecayError> {
     let _lock = crate::folders::FolderLock::acquire(out)?;
     let figures = out.join("figures");
-    let io = |path: &Path| {
-        let path = path.display().to_string();
-        move |error| DecayError::Io { path, error }
-    };
-    std::fs::create_dir_all(&figures).map_err(io(&figures))?;
+    std::fs::create_dir_all(&figures).map_err(io_error(&figures))?;
     let write = |name: &str, text: String| -> Result<PathBuf, DecayError> {
         let path = out.join(name);
-        crate::io::write_atomically(&path, text.as_bytes()).map_err(io(&path))?;
+        crate::io::write_atomically(&path, text.as_bytes()).map_err(io_error(&path))?;
         Ok(path)
     };
-    crate::folders::write_case_files(out, &run.plan.case)?;
     let (times, moments) = (&run.times, &run.moments);
     let free_start = run.plan.free_start;
-    let csv = write("decay.csv", series_csv(&run.plan, times, moments))?;
+    let csv = write_case_and_series(out, &run.plan, times, moments)?;
     let toml = toml::to_string(&run.summary).expect("a summary serialises");
     let summary = write(
         "decay.toml",
@@ -670,10 +665,6 @@ fn series_csv(plan: &DecayPlan, times: &[Real], moments: &[Real]) -> String {
 /// removed, so that the folder holds no fit of another run. Returns decay.csv's path.
 pub fn write_unfitted(out: &Path, run: &UnfittedDecay) -> Result<PathBuf, DecayError> {
     let _lock = crate::folders::FolderLock::acquire(out)?;
-    let io = |path: &Path| {
-        let path = path.display().to_string();
-        move |error| DecayError::Io { path, error }
-    };
     let figures = out.join("figures");
     for stale in [
         out.join("decay.toml"),
@@ -682,16 +673,33 @@ pub fn write_unfitted(out: &Path, run: &UnfittedDecay) -> Result<PathBuf, DecayE
     ] {
         match std::fs::remove_file(&stale) {
             Err(error) if error.kind() != std::io::ErrorKind::NotFound => {
-                return Err(io(&stale)(error))
+                return Err(io_error(&stale)(error))
             }
             _ => {}
         }
     }
-    crate::folders::write_case_files(out, &run.plan.case)?;
+    write_case_and_series(out, &run.plan, &run.times, &run.moments)
+}
+
+/// What every decay run leaves in `out`, fitted or not: the case (case.toml) and decay.csv.
+/// Returns decay.csv's path.
+fn write_case_and_series(
+    out: &Path,
+    plan: &DecayPlan,
+    times: &[Real],
+    moments: &[Real],
+) -> Result<PathBuf, DecayError> {
+    crate::folders::write_case_files(out, &plan.case)?;
     let path = out.join("decay.csv");
-    let text = series_csv(&run.plan, &run.times, &run.moments);
-    crate::io::write_atomically(&path, text.as_bytes()).map_err(io(&path))?;
+    let text = series_csv(plan, times, moments);
+    crate::io::write_atomically(&path, text.as_bytes()).map_err(io_error(&path))?;
     Ok(path)
+}
+
+/// The error of an I/O failure on `path`.
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> DecayError {
+    let path = path.display().to_string();
+    move |error| DecayError::Io { path, error }
 }
 
 #[cfg(test)]
