@@ -122,6 +122,19 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
     check_quasi_static_of(&recommended_model(0.005));
 }
 
+/// A in D = A h² of particle shifting (Lind et al. 2012): a tenth of Lind's 0.5, the weaker
+/// coefficient of `tests/shifting.rs`, taken from there, not chosen to pass.
+const TENTH_OF_LIND: Real = 0.05;
+
+#[test]
+#[ignore = "fails at dp = 5 mm (measured 2026-12-25, 17 min beside other jobs): with shifting A = 0.05 the 6° moment is 0.9991 of the quasi-static one (within 1%, lag 0.97°; 0.974 without) but the 0.5° one overshoots to 1.084 (bound 2%, lag 1.53°; 0.956 and 3.3° without); A = 0.01 gives 0.928 at 0.5° (lag 0.60°)"]
+fn at_a_tenth_of_omega_1_the_recommended_model_with_shifting_is_quasi_static_at_5_mm() {
+    let mut case = recommended_model(0.005);
+    case.sph.particle_shifting = TENTH_OF_LIND;
+    case.validate().unwrap();
+    check_quasi_static_of(&case);
+}
+
 #[test]
 #[ignore = "fails at dp = 2.8 mm (measured 2026-12-22, 31 min beside another job): 0.9898 of the quasi-static moment at 6° (bound 1%, lag 0.2°) and 0.970 at 0.5° (bound 2%, lag 2.3°); at 5 mm 0.974 and 0.956"]
 fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_2_8_mm() {
