@@ -134,6 +134,23 @@ fn check_heel(walls: WallKind, shifting: Real, dp: Real) {
 }
 
 #[test]
+#[ignore = "fails: -7.59% at A = 0.05 (bound 2%; -2.97% without shifting and -1.22% at A = 0.01, measured 2026-12-25 with this check), the recommended model at 5 mm; its quasi-static roll at 0.5° overshoots instead (tests/small_amplitude.rs); ~80 s"]
+fn the_heel_of_the_recommended_model_with_a_tenth_of_the_shifting_5mm() {
+    let mut case = Case::from_toml(include_str!("../cases/paper_dummy_wendland.toml"))
+        .expect("the recommended model's case parses");
+    case.sph.particle_spacing = 0.005;
+    case.sph.particle_shifting = TENTH_COEFFICIENT;
+    let (moment, expected) = common::heeled_moment_of(case, 0.5);
+    let error = moment / expected - 1.0;
+    eprintln!(
+        "0.5° heel, recommended model, A = {TENTH_COEFFICIENT}: {:+.3}%",
+        100.0 * error
+    );
+    // 2%: the bound at 0.5°.
+    assert!(error.abs() < 0.02, "{:+.3}%", 100.0 * error);
+}
+
+#[test]
 #[ignore = "fails: -11.3% at A = 0.5 (bound 2%; -14.3% without shifting); ~20 s"]
 fn the_heel_with_shifting_dummy_5mm() {
     check_heel(WallKind::Dummy, LIND_COEFFICIENT, 0.005);
