@@ -64,9 +64,7 @@ fn main() -> Result<(), String> {
     case.motion.periods = 3.0;
     case.motion.transient_periods = 2.0;
     case.validate().map_err(|e| e.to_string())?;
-    let tank = case.linear_tank();
-    let dynamic = tank.moment_per_radian(case.motion.omega) / tank.static_moment_per_radian();
-    let expected = case.quasi_static_amplitude() * dynamic;
+    let expected = case.slow_roll_reference_amplitude();
     let started = std::time::Instant::now();
     let mut simulation = Simulation::new(&case);
     for k in 0..simulation.fluid.len() {

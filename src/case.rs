@@ -1103,6 +1103,15 @@ impl Case {
         per_width * self.tank.width
     }
 
+    /// The reference of a slow roll's first harmonic (N·m): the exact quasi-static moment
+    /// (`quasi_static_amplitude`) times linear theory's dynamic factor K(ω)/K(0) of the liquid's
+    /// small inertia (docs/linear_theory.md), 1.011 at a tenth of ω_1 in the paper's tank.
+    pub fn slow_roll_reference_amplitude(&self) -> Real {
+        let tank = self.linear_tank();
+        let dynamic = tank.moment_per_radian(self.motion.omega) / tank.static_moment_per_radian();
+        self.quasi_static_amplitude() * dynamic
+    }
+
     /// The tank (and its liquid) of linear theory: `linear_theory::RectangularTank`.
     pub fn linear_tank(&self) -> crate::linear_theory::RectangularTank {
         crate::linear_theory::RectangularTank {
@@ -1293,6 +1302,28 @@ mod tests {
         assert_eq!(case.liquid.depth, 0.03);
         assert_eq!(case.motion.roll_amplitude_deg, 6.0);
         assert_eq!(case.sph.sound_speed, 25.0);
+    }
+
+    #[test]
+    fn the_slow_roll_reference_is_the_quasi_static_moment_with_an_inertia_growing_as_omega_squared()
+    {
+        let mut case = Case::paper();
+        case.motion.roll_amplitude_deg = 0.5;
+        let omega_1 = case.first_sloshing_frequency();
+        let factor = |omega: Real| {
+            let mut c = case.clone();
+            c.motion.omega = omega;
+            c.slow_roll_reference_amplitude() / c.quasi_static_amplitude()
+        };
+        // ω → 0: the exact quasi-static moment; the inertia's part is O((ω/ω_1)²) ≈ 1e-8 here.
+        assert!((factor(1e-4 * omega_1) - 1.0).abs() < 1e-6);
+        // Below ω_1 the dynamic part grows as ω² (linear theory's K(ω) is even in ω): doubling ω
+        // from 0.05 to 0.1 ω_1 multiplies it by 4, to the next order's (0.1)² ≈ 1% share.
+        let (low, high) = (factor(0.05 * omega_1) - 1.0, factor(0.1 * omega_1) - 1.0);
+        assert!(
+            low > 0.0 && (high / low / 4.0 - 1.0).abs() < 0.02,
+            "{low} {high}"
+        );
     }
 
     #[test]

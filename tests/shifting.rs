@@ -14,10 +14,6 @@ use slosh::{Real, GRAVITY};
 /// A in D = A h²: the 0.5 the issue reads from Lind et al. 2012 for a shift every step.
 const LIND_COEFFICIENT: Real = 0.5;
 
-/// A tenth of Lind's coefficient: whether a weaker shift keeps the still tank quiet and still
-/// frees the leveling (reported beside A = 0.5, not chosen to pass).
-const TENTH_COEFFICIENT: Real = 0.05;
-
 /// The coarse paper tank (dp = 5 mm) with `walls` and shifting A = `shifting`, still.
 fn still_case(walls: WallKind, shifting: Real) -> Case {
     let mut case = common::coarse_case();
@@ -104,29 +100,38 @@ fn a_still_layer_stays_at_rest_and_hydrostatic_with_shifting_between_repulsive_w
 
 #[test]
 fn a_still_layer_stays_at_rest_and_hydrostatic_with_a_tenth_of_the_shifting_between_dummy_walls() {
-    check_still_tank(WallKind::Dummy, TENTH_COEFFICIENT);
+    check_still_tank(WallKind::Dummy, common::TENTH_OF_LIND);
 }
 
 #[test]
 #[ignore = "fails: -5.4% at A = 0.05 (bound 2%; -14.3% without shifting); ~20 s"]
 fn the_heel_with_a_tenth_of_the_shifting_dummy_5mm() {
-    check_heel(WallKind::Dummy, TENTH_COEFFICIENT, 0.005);
+    check_heel(WallKind::Dummy, common::TENTH_OF_LIND, 0.005);
 }
 
 #[test]
 #[ignore = "fails: ratios 0.908 and 0.962, lags 18.4° and 12.5° at 1.4 and 2.0 rad/s, A = 0.05, measured over 6 periods (2 transient) before the check took the sweep's windows; ~3 min"]
 fn the_harmonic_moment_with_a_tenth_of_the_shifting_dummy_5mm() {
-    common::check_half_degree_against_linear_theory(WallKind::Dummy, TENTH_COEFFICIENT);
+    common::check_half_degree_against_linear_theory(WallKind::Dummy, common::TENTH_OF_LIND);
 }
 
 /// The 0.5° slow heel's moment with shifting A = `shifting` against the exact static moment:
 /// prints the relative error and checks it against the issue's bound.
 fn check_heel(walls: WallKind, shifting: Real, dp: Real) {
     let (moment, expected) = common::heeled_moment_shifted(walls, 0.0, shifting, 0.5, dp);
+    check_heel_moment(
+        &format!("{walls:?}, A = {shifting}, dp = {dp}"),
+        moment,
+        expected,
+    );
+}
+
+/// Prints the 0.5° heel's `moment` against the exact `expected` one (N·m/m) for the model
+/// `label`, and checks the error against the issue's bound.
+fn check_heel_moment(label: &str, moment: Real, expected: Real) {
     let error = moment / expected - 1.0;
     eprintln!(
-        "0.5° heel, {walls:?}, A = {shifting}, dp = {dp}: moment {moment:.6} N·m/m vs exact \
-         {expected:.6} ({:+.3}%)",
+        "0.5° heel, {label}: moment {moment:.6} N·m/m vs exact {expected:.6} ({:+.3}%)",
         100.0 * error
     );
     // 2%: the issue's bound at 0.5°.
@@ -136,18 +141,14 @@ fn check_heel(walls: WallKind, shifting: Real, dp: Real) {
 #[test]
 #[ignore = "fails: -7.59% at A = 0.05 (bound 2%; -2.97% without shifting and -1.22% at A = 0.01, measured 2026-12-25 with this check), the recommended model at 5 mm; its quasi-static roll at 0.5° overshoots instead (tests/small_amplitude.rs); ~80 s"]
 fn the_heel_of_the_recommended_model_with_a_tenth_of_the_shifting_5mm() {
-    let mut case = Case::from_toml(include_str!("../cases/paper_dummy_wendland.toml"))
-        .expect("the recommended model's case parses");
-    case.sph.particle_spacing = 0.005;
-    case.sph.particle_shifting = TENTH_COEFFICIENT;
+    let mut case = common::recommended_model(0.005);
+    case.sph.particle_shifting = common::TENTH_OF_LIND;
     let (moment, expected) = common::heeled_moment_of(case, 0.5);
-    let error = moment / expected - 1.0;
-    eprintln!(
-        "0.5° heel, recommended model, A = {TENTH_COEFFICIENT}: {:+.3}%",
-        100.0 * error
+    check_heel_moment(
+        &format!("recommended model, A = {}", common::TENTH_OF_LIND),
+        moment,
+        expected,
     );
-    // 2%: the issue's bound at 0.5°.
-    assert!(error.abs() < 0.02, "{:+.3}%", 100.0 * error);
 }
 
 #[test]

@@ -62,9 +62,7 @@ fn check_quasi_static_of(base: &Case) {
     let mut failures = Vec::new();
     for (roll_deg, bound) in [(6.0, 0.01), (0.5, 0.02)] {
         let case = rolled(base, roll_deg, 0.1 * omega_1, 3.0);
-        let tank = case.linear_tank();
-        let dynamic = tank.moment_per_radian(case.motion.omega) / tank.static_moment_per_radian();
-        let expected = case.quasi_static_amplitude() * dynamic;
+        let expected = case.slow_roll_reference_amplitude();
         let (amplitude, lag) = response(&case);
         let ratio = amplitude / expected;
         eprintln!(
@@ -106,31 +104,17 @@ fn at_a_tenth_of_omega_1_dummy_walls_with_wendland_give_the_quasi_static_moment(
     check_quasi_static_of(&case);
 }
 
-/// The recommended small-angle model (`cases/paper_dummy_wendland.toml`: dummy walls, Wendland
-/// C2 at h = 1.6 dp, δ = 0.1) at `particle_spacing` (m).
-fn recommended_model(particle_spacing: Real) -> Case {
-    let mut case = Case::from_toml(include_str!("../cases/paper_dummy_wendland.toml"))
-        .expect("the recommended model's case parses");
-    case.sph.particle_spacing = particle_spacing;
-    case.validate().unwrap();
-    case
-}
-
 #[test]
 #[ignore = "fails at dp = 5 mm (measured 2026-12-22, 12 min beside another job): 0.974 of the quasi-static moment at 6° (bound 1%, lag 0.4°) and 0.956 at 0.5° (bound 2%, lag 3.3°); the Wendland C2 h = 2 dp model without δ gives 0.966 and 0.957"]
 fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_5_mm() {
-    check_quasi_static_of(&recommended_model(0.005));
+    check_quasi_static_of(&common::recommended_model(0.005));
 }
-
-/// A in D = A h² of particle shifting (Lind et al. 2012): a tenth of Lind's 0.5, the weaker
-/// coefficient of `tests/shifting.rs`, taken from there, not chosen to pass.
-const TENTH_OF_LIND: Real = 0.05;
 
 #[test]
 #[ignore = "fails at dp = 5 mm (measured 2026-12-25, 17 min beside other jobs): with shifting A = 0.05 the 6° moment is 0.9991 of the quasi-static one (within 1%, lag 0.97°; 0.974 without) but the 0.5° one overshoots to 1.084 (bound 2%, lag 1.53°; 0.956 and 3.3° without); A = 0.01 gives 0.928 at 0.5° (lag 0.60°)"]
 fn at_a_tenth_of_omega_1_the_recommended_model_with_shifting_is_quasi_static_at_5_mm() {
-    let mut case = recommended_model(0.005);
-    case.sph.particle_shifting = TENTH_OF_LIND;
+    let mut case = common::recommended_model(0.005);
+    case.sph.particle_shifting = common::TENTH_OF_LIND;
     case.validate().unwrap();
     check_quasi_static_of(&case);
 }
@@ -138,13 +122,13 @@ fn at_a_tenth_of_omega_1_the_recommended_model_with_shifting_is_quasi_static_at_
 #[test]
 #[ignore = "fails at dp = 2.8 mm (measured 2026-12-22, 31 min beside another job): 0.9898 of the quasi-static moment at 6° (bound 1%, lag 0.2°) and 0.970 at 0.5° (bound 2%, lag 2.3°); at 5 mm 0.974 and 0.956"]
 fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_2_8_mm() {
-    check_quasi_static_of(&recommended_model(0.0028));
+    check_quasi_static_of(&common::recommended_model(0.0028));
 }
 
 #[test]
 #[ignore = "fails at dp = 2.0 mm (measured 2026-12-23, 93 min beside other jobs): 0.9953 of the quasi-static moment at 6° (within 1%, lag 0.17°) but 0.974 at 0.5° (bound 2%, lag 1.65°); at 2.8 mm 0.9898 and 0.970, at 5 mm 0.974 and 0.956"]
 fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_2_0_mm() {
-    check_quasi_static_of(&recommended_model(0.002));
+    check_quasi_static_of(&common::recommended_model(0.002));
 }
 
 #[test]
@@ -152,7 +136,7 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
 fn at_half_a_degree_below_resonance_the_recommended_model_follows_linear_theory() {
     // The 5% and 5° below 0.8 ω_1, for the model docs/fidelity.md recommends for small
     // angles, at the resolution its case file gives (2.8 mm).
-    common::check_half_degree_of(&recommended_model(0.0028), &[0.8, 1.4, 2.0]);
+    common::check_half_degree_of(&common::recommended_model(0.0028), &[0.8, 1.4, 2.0]);
 }
 
 /// The paper's tank at its resolution (dp = 2.8 mm, `cases/paper.toml`) between dummy walls

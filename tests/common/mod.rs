@@ -19,6 +19,21 @@ pub fn coarse_case() -> Case {
     case
 }
 
+/// The recommended small-angle model (`cases/paper_dummy_wendland.toml`: dummy walls, Wendland
+/// C2 at h = 1.6 dp, δ = 0.1) at `particle_spacing` (m).
+pub fn recommended_model(particle_spacing: Real) -> Case {
+    let mut case = Case::from_toml(include_str!("../../cases/paper_dummy_wendland.toml"))
+        .expect("the recommended model's case parses");
+    case.sph.particle_spacing = particle_spacing;
+    case.validate().unwrap();
+    case
+}
+
+/// A in D = A h² of particle shifting (Lind et al. 2012): a tenth of the 0.5 the issue reads from
+/// Lind et al., whether a weaker shift keeps a still tank quiet and still frees the leveling
+/// (reported beside A = 0.5, not chosen to pass).
+pub const TENTH_OF_LIND: Real = 0.05;
+
 /// A small tank (B = 0.2 m, ω_1 = 8.2 rad/s) for the bookkeeping tests: 240 particles.
 pub fn small_case() -> Case {
     let mut case = coarse_case();
