@@ -35,8 +35,12 @@ impl Tait {
         self.stiffness() * (ratio.powi(GAMMA) - 1.0)
     }
 
-    /// Density (kg/m³) giving pressure `pressure` (Pa): the inverse of eq. (8).
+    /// Density (kg/m³) giving pressure `pressure` (Pa): the inverse of eq. (8). At p = 0 it is
+    /// exactly ρ0 without the powf (the dummy walls' band above the liquid, every force pass).
     pub fn density(&self, pressure: Real) -> Real {
+        if pressure == 0.0 {
+            return self.reference_density;
+        }
         self.reference_density * (1.0 + pressure / self.stiffness()).powf(1.0 / GAMMA as Real)
     }
 }

@@ -511,13 +511,7 @@ impl WallModel for DummyWalls {
             } else {
                 0.0
             };
-            // Eq. (28); at p = 0 (no fluid in reach, or floored) the Tait inverse is exactly ρ0,
-            // and most of the band sits there: skip its powf.
-            let rho = if p > 0.0 {
-                self.eos.density(p)
-            } else {
-                self.eos.reference_density
-            };
+            let rho = self.eos.density(p);
             self.pressure[a] = p;
             self.density[a] = rho;
             self.pressure_term[a] = p / (rho * rho);
