@@ -323,6 +323,51 @@ pub struct PeriodSpread {
     /// Standard deviation of the single periods' phase lags (rad), each taken within ±π of
     /// the first period's, so that lags either side of the wrap at 270° stay close.
     pub phase_lag: Real,
+    /// The mean single-period amplitude of the window's later half minus its earlier half's
+    /// (the middle period of an odd count left out): a response still settling drifts, a
+    /// steady one only scatters.
+    pub amplitude_drift: Real,
+    /// The same for the phase lag (rad).
+    pub phase_lag_drift: Real,
+}
+
+/// A response whose window's halves differ by more than this fraction of its amplitude is
+/// reported as unsteady: the issue's convergence tolerance (3%), which a window drifting by
+/// more cannot resolve.
+pub const UNSTEADY_AMPLITUDE_DRIFT: Real = 0.03;
+
+/// The same for the lag (degrees): the convergence tolerance's 3°.
+pub const UNSTEADY_LAG_DRIFT_DEG: Real = 3.0;
+
+/// A warning when a window's later half differs from its earlier half by more than
+/// `UNSTEADY_AMPLITUDE_DRIFT` of `amplitude` or `UNSTEADY_LAG_DRIFT_DEG` (the drifts and the
+/// single periods' standard deviation `amplitude_sd` in `amplitude`'s units, the lag's drift
+/// in degrees); None for a steady one.
+pub fn unsteady_warning(
+    amplitude: Real,
+    amplitude_sd: Real,
+    amplitude_drift: Real,
+    lag_drift_deg: Real,
+) -> Option<String> {
+    let relative = if amplitude > 0.0 {
+        amplitude_drift / amplitude
+    } else {
+        0.0
+    };
+    let drifting = !(relative.abs() <= UNSTEADY_AMPLITUDE_DRIFT
+        && lag_drift_deg.abs() <= UNSTEADY_LAG_DRIFT_DEG);
+    drifting.then(|| {
+        format!(
+            "the response is not steady over the analysed window: its later half's mean amplitude \
+             differs from the earlier half's by {:+.1}% and its lag by {lag_drift_deg:+.1}° \
+             (single periods scatter by ± {:.1}%; flagged beyond {:.0}% or {UNSTEADY_LAG_DRIFT_DEG:.0}°); \
+             more transient periods or a longer window (--window-scale) would show whether it \
+             has settled",
+            100.0 * relative,
+            100.0 * amplitude_sd / amplitude,
+            100.0 * UNSTEADY_AMPLITUDE_DRIFT,
+        )
+    })
 }
 
 /// The period-to-period spread (`PeriodSpread`) of the response of `moments` to `angles` at ω
@@ -364,7 +409,17 @@ pub fn period_spread(
         periods: window.periods,
         amplitude: sample_standard_deviation(&amplitudes),
         phase_lag: sample_standard_deviation(&lags),
+        amplitude_drift: halves_drift(&amplitudes),
+        phase_lag_drift: halves_drift(&lags),
     }))
+}
+
+/// Mean of the later half of at least two values minus the mean of the earlier half (the
+/// middle value of an odd count in neither).
+fn halves_drift(values: &[Real]) -> Real {
+    let half = values.len() / 2;
+    let mean = |part: &[Real]| part.iter().sum::<Real>() / part.len() as Real;
+    mean(&values[values.len() - half..]) - mean(&values[..half])
 }
 
 /// √(Σ(x − x̄)²/(n − 1)) of at least two values.
@@ -678,6 +733,15 @@ mod tests {
         // nearly the same in every period: 1e-6 bounds what is left of it.
         assert!(spread.amplitude < 1e-6 * 1.7, "{spread:?}");
         assert!(spread.phase_lag < 1e-6, "{spread:?}");
+        assert!(spread.amplitude_drift.abs() < 1e-6 * 1.7, "{spread:?}");
+        assert!(spread.phase_lag_drift.abs() < 1e-6, "{spread:?}");
+        let warning = unsteady_warning(
+            1.7,
+            spread.amplitude,
+            spread.amplitude_drift,
+            spread.phase_lag_drift.to_degrees(),
+        );
+        assert_eq!(warning, None);
         // One period: nothing to compare.
         let one = whole_period_window(0.0, 2.0 * PI / omega, omega, 0.0).unwrap();
         assert_eq!(
@@ -715,6 +779,40 @@ mod tests {
             (spread.phase_lag.to_degrees() / lag - 1.0).abs() < 1e-3,
             "{spread:?} against {lag}°"
         );
+    }
+
+    #[test]
+    fn a_settling_response_drifts_between_the_window_halves() {
+        let omega = 4.87;
+        // Five periods: the middle one is in neither half. By hand: (1.10 + 1.12)/2 −
+        // (1.00 + 1.02)/2 = 0.10, a drift of 9.5% of an amplitude of 1.05;
+        // lags (52° + 53°)/2 − (50° + 50°)/2 = 2.5°, under the 3°.
+        let amplitudes = [1.00, 1.02, 9.0, 1.10, 1.12];
+        let lags_deg: [Real; 5] = [50.0, 50.0, 80.0, 52.0, 53.0];
+        let lags: Vec<Real> = lags_deg.iter().map(|l| l.to_radians()).collect();
+        let (times, angles, moments) = piecewise_response(omega, &amplitudes, &lags);
+        let window = whole_period_window(0.0, *times.last().unwrap(), omega, 0.0).unwrap();
+        let spread = period_spread(&times, &angles, &moments, omega, window)
+            .unwrap()
+            .unwrap();
+        // As in the spread's test: the jumps' smearing is about 1e-4 of a jump of 8.
+        assert!((spread.amplitude_drift - 0.10).abs() < 2e-3, "{spread:?}");
+        assert!(
+            (spread.phase_lag_drift.to_degrees() - 2.5).abs() < 0.05,
+            "{spread:?}"
+        );
+        let warning = unsteady_warning(
+            1.05,
+            spread.amplitude,
+            spread.amplitude_drift,
+            spread.phase_lag_drift.to_degrees(),
+        )
+        .expect("a 9.5% drift is flagged");
+        assert!(warning.contains("+9.5%"), "{warning}");
+        // The lag alone past 3° is flagged too; 3% and 3° themselves are not.
+        assert!(unsteady_warning(1.0, 0.0, 0.0, -3.5).is_some());
+        assert_eq!(unsteady_warning(1.0, 0.0, 0.03, 3.0), None);
+        assert!(unsteady_warning(1.0, 0.0, -0.031, 0.0).is_some());
     }
 
     #[test]

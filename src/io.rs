@@ -398,6 +398,18 @@ pub struct RunSummary {
     /// Standard deviation of the single periods' phase lags (degrees); absent for one period.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phase_lag_period_sd_deg: Option<Real>,
+    /// The window's later half's mean single-period amplitude minus its earlier half's (N·m):
+    /// a response still settling drifts (`analysis::PeriodSpread`); absent for one period.
+    #[serde(rename = "amplitude_drift_Nm")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude_drift: Option<Real>,
+    /// The same for the phase lag (degrees); absent for one period.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase_lag_drift_deg: Option<Real>,
+    /// Why the result may not have settled (`analysis::unsteady_warning`); absent when the
+    /// window's halves agree.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warning: Option<String>,
     /// Analysis window start (s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis_start_s: Option<Real>,
@@ -443,6 +455,7 @@ impl RunSummary {
         let r = &result.response;
         let has_phase = r.phase_lag.is_finite();
         let spread = result.tank_moment_spread();
+        let drift = result.tank_moment_drift();
         let phase = |value: Real| has_phase.then_some(value);
         Self {
             slosh_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -461,6 +474,9 @@ impl RunSummary {
             counteracting: phase(r.counteracting() * result.width),
             amplitude_period_sd: spread.map(|(a, _)| a),
             phase_lag_period_sd_deg: spread.map(|(_, l)| l),
+            amplitude_drift: drift.map(|(a, _)| a),
+            phase_lag_drift_deg: drift.map(|(_, l)| l),
+            warning: result.unsteady_warning(),
             analysis_start_s: Some(r.window.start),
             analysis_end_s: Some(r.window.end),
             analysis_periods: Some(r.window.periods),
@@ -492,6 +508,9 @@ impl RunSummary {
             counteracting: None,
             amplitude_period_sd: None,
             phase_lag_period_sd_deg: None,
+            amplitude_drift: None,
+            phase_lag_drift_deg: None,
+            warning: None,
             analysis_start_s: None,
             analysis_end_s: None,
             analysis_periods: None,

@@ -662,6 +662,9 @@ fn run(
         );
     }
     say_raw!("{}", outcome.summary.to_toml());
+    if let Some(warning) = &outcome.summary.warning {
+        eprintln!("warning: {warning}");
+    }
     match outcome.saved {
         Ok(_) => {
             say!("# outputs in {}", out.display());
@@ -815,6 +818,19 @@ fn analyze(
                 "phase_lag_period_sd_deg = {:.3}",
                 spread.phase_lag.to_degrees()
             );
+            say!("moment_amplitude_drift = {:.3e}", spread.amplitude_drift);
+            say!(
+                "phase_lag_drift_deg = {:.3}",
+                spread.phase_lag_drift.to_degrees()
+            );
+            if let Some(warning) = slosh::analysis::unsteady_warning(
+                r.moment.amplitude,
+                spread.amplitude,
+                spread.amplitude_drift,
+                spread.phase_lag_drift.to_degrees(),
+            ) {
+                eprintln!("warning: {warning}");
+            }
         }
         Ok(None) => {}
         // The window's own result above stands; only its spread could not be measured.
@@ -1075,7 +1091,10 @@ impl slosh::sweep::SweepObserver for SweepBars {
                 "ω = {} rad/s: {} ({how})",
                 result.omega,
                 response_text(result)
-            )
+            );
+            if let Some(warning) = result.unsteady_warning() {
+                eprintln!("warning: ω = {} rad/s: {warning}", result.omega);
+            }
         });
     }
 }
@@ -1189,7 +1208,13 @@ impl slosh::sweep::SweepObserver for StudyBars {
                 self.label,
                 result.omega,
                 response_text(result)
-            )
+            );
+            if let Some(warning) = result.unsteady_warning() {
+                eprintln!(
+                    "warning: {}, ω = {} rad/s: {warning}",
+                    self.label, result.omega
+                );
+            }
         });
     }
 }
@@ -1372,6 +1397,9 @@ fn print_redrawn(redrawn: slosh::report::Redrawn) {
             "warning: ω = {} rad/s has no result: it failed ({})",
             failure.omega, failure.error
         );
+    }
+    for (omega, warning) in &redrawn.unsteady {
+        eprintln!("warning: ω = {omega} rad/s: {warning}");
     }
     say!("results: {}", redrawn.results_csv.display());
     for file in redrawn.figures {

@@ -744,6 +744,9 @@ pub struct Redrawn {
     pub results: usize,
     /// Frequencies that failed in a sweep of the folder and have no result, with why.
     pub failures: Vec<crate::sweep::FailureRecord>,
+    /// The drawn frequencies (rad/s) whose response still drifts over its window, with the
+    /// warning (`FrequencyResult::unsteady_warning`).
+    pub unsteady: Vec<(Real, String)>,
 }
 
 /// The failed frequencies of `records` for a message: empty, or "; failed: ω = … rad/s (…)".
@@ -956,6 +959,11 @@ pub fn redraw_sweep(
         }
     }
     let results = stored.results.len();
+    let unsteady = stored
+        .results
+        .iter()
+        .filter_map(|r| r.unsteady_warning().map(|w| (r.omega, w)))
+        .collect();
     let failures = folder
         .failures()?
         .into_iter()
@@ -975,6 +983,7 @@ pub fn redraw_sweep(
         results,
         rejected: stored.rejected,
         failures,
+        unsteady,
     })
 }
 

@@ -2,8 +2,8 @@
 //! moment, with an observer that receives every step (for output files and progress).
 
 use crate::analysis::{
-    first_harmonic, period_spread, response, whole_period_window, AnalysisError, PeriodSpread,
-    Response,
+    first_harmonic, period_spread, response, unsteady_warning, whole_period_window, AnalysisError,
+    PeriodSpread, Response,
 };
 use crate::case::Case;
 use crate::loads::Loads;
@@ -136,6 +136,29 @@ impl RunResult {
     pub fn tank_moment_spread(&self) -> Option<(Real, Real)> {
         self.spread
             .map(|s| (s.amplitude * self.width, s.phase_lag.to_degrees()))
+    }
+
+    /// How much the window's later half differs from its earlier half: the tank moment's
+    /// amplitude (N·m) and the lag (degrees), if measured (`analysis::PeriodSpread`).
+    pub fn tank_moment_drift(&self) -> Option<(Real, Real)> {
+        self.spread.map(|s| {
+            (
+                s.amplitude_drift * self.width,
+                s.phase_lag_drift.to_degrees(),
+            )
+        })
+    }
+
+    /// A warning when the response still drifts over its window (`analysis::unsteady_warning`).
+    pub fn unsteady_warning(&self) -> Option<String> {
+        self.spread.and_then(|s| {
+            unsteady_warning(
+                self.response.moment.amplitude,
+                s.amplitude,
+                s.amplitude_drift,
+                s.phase_lag_drift.to_degrees(),
+            )
+        })
     }
 }
 

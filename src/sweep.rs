@@ -1,6 +1,7 @@
 //! Frequency sweeps: one independent run per roll frequency, in parallel, each result written
 //! atomically the moment it finishes, so an interrupted sweep resumes where it stopped.
 
+use crate::analysis::unsteady_warning;
 use crate::case::{checksum, Case};
 use crate::folders::{holds_run, holds_sweep, write_case_files, FolderError, FolderLock};
 pub use crate::io::Snapshot;
@@ -144,6 +145,13 @@ pub struct FrequencyResult {
     /// Standard deviation of the single periods' phase lags (degrees); None as above.
     #[serde(default)]
     pub phase_lag_period_sd_deg: Option<Real>,
+    /// The window's later half's mean single-period tank moment amplitude minus its earlier
+    /// half's (N·m): a response still settling drifts (`analysis::PeriodSpread`); None as above.
+    #[serde(default)]
+    pub amplitude_drift_nm: Option<Real>,
+    /// The same for the phase lag (degrees); None as above.
+    #[serde(default)]
+    pub phase_lag_drift_deg: Option<Real>,
     /// The window simulated.
     pub window: MotionWindow,
     /// Whole periods analysed.
@@ -167,6 +175,21 @@ pub struct FrequencyResult {
 }
 
 impl FrequencyResult {
+    /// A warning when the response still drifts over its window (`analysis::unsteady_warning`);
+    /// None when steady, for one period analysed, or for a result stored before drift existed.
+    pub fn unsteady_warning(&self) -> Option<String> {
+        match (
+            self.amplitude_period_sd_nm,
+            self.amplitude_drift_nm,
+            self.phase_lag_drift_deg,
+        ) {
+            (Some(sd), Some(drift), Some(lag_drift)) => {
+                unsteady_warning(self.amplitude_nm, sd, drift, lag_drift)
+            }
+            _ => None,
+        }
+    }
+
     /// The checksum of the result's other fields (the `checksum` field's value is ignored).
     fn own_checksum(&self) -> String {
         let mut unsigned = self.clone();
@@ -578,7 +601,7 @@ impl SweepFolder {
 /// One row of `results.csv` (without its line end), in `RESULTS_HEADER`'s columns.
 pub fn results_row(r: &FrequencyResult) -> String {
     format!(
-        "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{:.2}",
+        "{},{:.6},{:.6e},{:.4},{:.6e},{:.6e},{:.6e},{},{},{},{},{},{},{},{:.2}",
         r.omega,
         r.omega_ratio,
         r.amplitude_nm,
@@ -592,6 +615,10 @@ pub fn results_row(r: &FrequencyResult) -> String {
             .map_or(String::new(), |a| format!("{a:.3e}")),
         r.phase_lag_period_sd_deg
             .map_or(String::new(), |l| format!("{l:.2}")),
+        r.amplitude_drift_nm
+            .map_or(String::new(), |a| format!("{a:.3e}")),
+        r.phase_lag_drift_deg
+            .map_or(String::new(), |l| format!("{l:.2}")),
         r.periods_analysed,
         r.steps,
         r.wall_seconds
@@ -599,7 +626,7 @@ pub fn results_row(r: &FrequencyResult) -> String {
 }
 
 /// Header of `results.csv`; units in the names.
-pub const RESULTS_HEADER: &str = "omega_rad_per_s,omega_over_omega1,amplitude_Nm,phase_lag_deg,in_phase_Nm,counteracting_Nm,quasi_static_amplitude_Nm,linear_theory_amplitude_Nm,amplitude_period_sd_Nm,phase_lag_period_sd_deg,periods_analysed,steps,wall_seconds";
+pub const RESULTS_HEADER: &str = "omega_rad_per_s,omega_over_omega1,amplitude_Nm,phase_lag_deg,in_phase_Nm,counteracting_Nm,quasi_static_amplitude_Nm,linear_theory_amplitude_Nm,amplitude_period_sd_Nm,phase_lag_period_sd_deg,amplitude_drift_Nm,phase_lag_drift_deg,periods_analysed,steps,wall_seconds";
 
 /// Receives the progress of a sweep from several threads at once.
 pub trait SweepObserver: Sync {
@@ -1029,6 +1056,7 @@ fn run_one(
     }
     let r = &run.response;
     let spread = run.tank_moment_spread();
+    let drift = run.tank_moment_drift();
     let result = FrequencyResult {
         omega,
         omega_ratio: omega / case.first_sloshing_frequency(),
@@ -1040,6 +1068,8 @@ fn run_one(
         linear_theory_amplitude_nm: run_case.linear_theory_response().map(|(a, _)| a),
         amplitude_period_sd_nm: spread.map(|(a, _)| a),
         phase_lag_period_sd_deg: spread.map(|(_, l)| l),
+        amplitude_drift_nm: drift.map(|(a, _)| a),
+        phase_lag_drift_deg: drift.map(|(_, l)| l),
         window,
         periods_analysed: r.window.periods,
         steps: run.motion.steps,

@@ -191,11 +191,21 @@ fn report_rebuilds_every_figure() {
         let amplitude_nm: Real = cells[at("amplitude_Nm")].parse().unwrap();
         let sd: Option<Real> = cells[at("amplitude_period_sd_Nm")].parse().ok();
         let lag_sd: Option<Real> = cells[at("phase_lag_period_sd_deg")].parse().ok();
+        let drift: Option<Real> = cells[at("amplitude_drift_Nm")].parse().ok();
+        let lag_drift: Option<Real> = cells[at("phase_lag_drift_deg")].parse().ok();
         if periods > 1 {
             let (sd, lag_sd) = (sd.unwrap(), lag_sd.unwrap());
             assert!((0.0..amplitude_nm).contains(&sd) && lag_sd >= 0.0, "{row}");
+            // The halves' means differ by at most twice the largest deviation from the mean,
+            // which is at most sd·(n − 1)/√n (Samuelson's inequality); the written digits (4
+            // significant, lags to 0.01°) allow 1e-3 and 0.01° of rounding.
+            let bound = |sd: Real| 2.0 * sd * (periods as Real - 1.0) / (periods as Real).sqrt();
+            let (drift, lag_drift) = (drift.unwrap(), lag_drift.unwrap());
+            assert!(drift.abs() <= bound(sd) * 1.001 + 1e-12, "{row}");
+            assert!(lag_drift.abs() <= bound(lag_sd) * 1.001 + 0.01, "{row}");
         } else {
             assert!(sd.is_none() && lag_sd.is_none(), "{row}");
+            assert!(drift.is_none() && lag_drift.is_none(), "{row}");
         }
     }
     // The figures draw those spreads as bars, named in the legend.
