@@ -168,7 +168,7 @@ fn coordinate<'o, C: Communicator>(
         }
     };
     let jobs = jobs(study, &groups, &|k| observer(k));
-    let (mut outcomes, pending) = pending_points(&jobs, study.file.window_scale, force)?;
+    let (mut outcomes, pending) = pending_points(&jobs, study.windows(), force)?;
     let mut next = pending.iter();
     let ranks = world.size() as usize;
     let mut working: Vec<Option<(usize, Real)>> = vec![None; ranks];
@@ -319,7 +319,7 @@ fn work<C: Communicator>(
             settled[k] = settled_state(jobs[k].case).ok();
         }
         let result = match &settled[k] {
-            Some(state) => compute_frequency(&jobs[k], omega, study.file.window_scale, state)
+            Some(state) => compute_frequency(&jobs[k], omega, study.windows(), state)
                 .map(|_| ())
                 .map_err(|e| e.to_string()),
             None => Err("the group's case did not settle".to_string()),

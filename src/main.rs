@@ -139,11 +139,17 @@ enum Command {
         /// Multiplies the analysed periods of the window policy (2 doubles the window).
         #[arg(long, default_value_t = 1.0)]
         window_scale: Real,
+        /// Runs a frequency further, half a window at a time, while its window's later half
+        /// differs from its earlier half by more than 3% or 3°, up to FACTOR times the policy's
+        /// periods in all (the finer dp, the lighter the damping and the longer the start).
+        #[arg(long, value_name = "FACTOR")]
+        until_steady: Option<Real>,
     },
     /// A design study: a base case and axes of overrides (depth × amplitude × frequency ...),
     /// each point a stored, resumable run; study.csv in long form and its figures.
     Study {
-        /// Study file (TOML): `case`, `[axes]` (a full grid) or `[[points]]`, `window_scale`.
+        /// Study file (TOML): `case`, `[axes]` (a full grid) or `[[points]]`, `window_scale`,
+        /// `until_steady`.
         study: PathBuf,
         /// Output folder.
         #[arg(long, default_value = "slosh-study")]
@@ -455,6 +461,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             reference,
             surface_omegas,
             window_scale,
+            until_steady,
         } => sweep(
             case.as_deref(),
             omegas,
@@ -463,7 +470,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             force,
             reference.as_deref(),
             &surface_omegas,
-            window_scale,
+            slosh::sweep::Windows {
+                scale: window_scale,
+                until_steady,
+            },
             allow_large,
         ),
         Command::Report {
@@ -1108,7 +1118,7 @@ fn sweep(
     force: bool,
     reference: Option<&Path>,
     surface_omegas: &[Real],
-    window_scale: Real,
+    windows: slosh::sweep::Windows,
     allow_large: bool,
 ) -> Result<()> {
     let case = load_case(case_path)?;
@@ -1120,7 +1130,7 @@ fn sweep(
     let plan = slosh::sweep::plan(
         &case,
         &asked,
-        window_scale,
+        windows,
         surface_omegas,
         rayon::current_num_threads(),
         allow_large,
@@ -1147,7 +1157,7 @@ fn sweep(
     let outcome = slosh::sweep::run_sweep(
         &case,
         &plan.omegas,
-        window_scale,
+        windows,
         &folder,
         force,
         &plan.surface_omegas,
@@ -1242,7 +1252,7 @@ fn load_study(path: &Path, allow_large: bool) -> Result<slosh::study::Study> {
         slosh::sweep::plan(
             &group.case,
             &group.omegas,
-            study.file.window_scale,
+            study.windows(),
             &[],
             concurrent,
             allow_large,

@@ -243,66 +243,127 @@ pub fn run_motion(
 /// `reference` as the phase reference's coordinate: the time loop of `run_motion`, for a motion
 /// that is not the case's own (a forced roll that stops, `decay`).
 pub fn run_prescribed(
-    mut simulation: Simulation,
+    simulation: Simulation,
     motion: crate::motion::TankMotion,
     end: Real,
     reference: crate::motion::Dof,
     observer: &mut dyn Observer,
 ) -> Result<Motion, RunError> {
-    simulation.set_motion(motion);
-    let settling_steps = simulation.steps();
-    let (settling_rebuilds, _) = simulation.neighbor_statistics();
-    let settling_residual_speed = max_speed(&simulation);
-    let (mut times, mut references, mut moments) = (Vec::new(), Vec::new(), Vec::new());
-    let mut face_contacts = 0;
-    let start = simulation.settling_start();
-    loop {
-        let remaining = end - simulation.time();
-        if remaining <= 1e-12 * end {
-            break;
+    let mut recording = Recording::start(simulation, motion, reference);
+    recording.advance(end, observer)?;
+    recording.finish(observer)
+}
+
+/// A motion phase under way: the simulation and every step's sample so far, so that it can be
+/// run further once its samples have been looked at (`run_settled_until_steady`).
+struct Recording {
+    simulation: Simulation,
+    reference: crate::motion::Dof,
+    times: Vec<Real>,
+    references: Vec<Real>,
+    moments: Vec<Real>,
+    face_contacts: u64,
+    settling_steps: u64,
+    settling_rebuilds: u64,
+    settling_residual_speed: Real,
+}
+
+impl Recording {
+    /// Sets the motion of a settled simulation; nothing is run yet.
+    fn start(
+        mut simulation: Simulation,
+        motion: crate::motion::TankMotion,
+        reference: crate::motion::Dof,
+    ) -> Self {
+        simulation.set_motion(motion);
+        let (settling_rebuilds, _) = simulation.neighbor_statistics();
+        Self {
+            settling_steps: simulation.steps(),
+            settling_rebuilds,
+            settling_residual_speed: max_speed(&simulation),
+            simulation,
+            reference,
+            times: Vec::new(),
+            references: Vec::new(),
+            moments: Vec::new(),
+            face_contacts: 0,
         }
-        let report = simulation.step(remaining)?;
-        let sample = Sample {
-            time: report.time,
-            pose: report.pose,
-            loads: report.loads,
-            axis: simulation.motion().roll_axis(&report.pose),
-            dt: report.dt,
-        };
-        times.push(sample.time);
-        references.push(sample.reference(reference));
-        moments.push(sample.loads.moment);
-        face_contacts += u64::from(sample.loads.face_contacts);
-        observer.step(&sample, &simulation)?;
-        observer.progress(simulation.time(), start, end);
     }
-    // The state at the end closes the last period.
-    let (pose, loads) = simulation.current_loads();
-    let last = Sample {
-        time: simulation.time(),
-        pose,
-        loads,
-        axis: simulation.motion().roll_axis(&pose),
-        dt: 0.0,
-    };
-    times.push(last.time);
-    references.push(last.reference(reference));
-    moments.push(loads.moment);
-    observer.step(&last, &simulation)?;
-    let (rebuilds, neighbor_pairs) = simulation.neighbor_statistics();
-    Ok(Motion {
-        list_rebuilds: rebuilds - settling_rebuilds,
-        neighbor_pairs,
-        face_contact_particle_steps: face_contacts,
-        times,
-        references,
-        moments,
-        steps: simulation.steps() - settling_steps,
-        settling_steps,
-        settling_residual_speed,
-        fluid_particles: simulation.fluid.len(),
-        boundary_particles: simulation.boundary.len(),
-    })
+
+    /// Steps until t = `end` (s), the last step shortened to land on it.
+    fn advance(&mut self, end: Real, observer: &mut dyn Observer) -> Result<(), RunError> {
+        let start = self.simulation.settling_start();
+        loop {
+            let remaining = end - self.simulation.time();
+            if remaining <= 1e-12 * end {
+                return Ok(());
+            }
+            let report = self.simulation.step(remaining)?;
+            let sample = Sample {
+                time: report.time,
+                pose: report.pose,
+                loads: report.loads,
+                axis: self.simulation.motion().roll_axis(&report.pose),
+                dt: report.dt,
+            };
+            self.push(&sample);
+            self.face_contacts += u64::from(sample.loads.face_contacts);
+            observer.step(&sample, &self.simulation)?;
+            observer.progress(self.simulation.time(), start, end);
+        }
+    }
+
+    fn push(&mut self, sample: &Sample) {
+        self.times.push(sample.time);
+        self.references.push(sample.reference(self.reference));
+        self.moments.push(sample.loads.moment);
+    }
+
+    /// The sample of the current state, which closes the last period.
+    fn closing_sample(&mut self) -> Sample {
+        let (pose, loads) = self.simulation.current_loads();
+        Sample {
+            time: self.simulation.time(),
+            pose,
+            loads,
+            axis: self.simulation.motion().roll_axis(&pose),
+            dt: 0.0,
+        }
+    }
+
+    /// `look` at the samples so far, closed by the current state's, which is then taken off
+    /// again (the next step records that state itself).
+    fn look<R>(&mut self, look: impl FnOnce(&[Real], &[Real], &[Real]) -> R) -> R {
+        let closing = self.closing_sample();
+        self.push(&closing);
+        let seen = look(&self.times, &self.references, &self.moments);
+        self.times.pop();
+        self.references.pop();
+        self.moments.pop();
+        seen
+    }
+
+    /// Closes the last period with the current state and hands over the samples.
+    fn finish(mut self, observer: &mut dyn Observer) -> Result<Motion, RunError> {
+        let last = self.closing_sample();
+        self.push(&last);
+        observer.step(&last, &self.simulation)?;
+        let simulation = &self.simulation;
+        let (rebuilds, neighbor_pairs) = simulation.neighbor_statistics();
+        Ok(Motion {
+            list_rebuilds: rebuilds - self.settling_rebuilds,
+            neighbor_pairs,
+            face_contact_particle_steps: self.face_contacts,
+            steps: simulation.steps() - self.settling_steps,
+            settling_steps: self.settling_steps,
+            settling_residual_speed: self.settling_residual_speed,
+            fluid_particles: simulation.fluid.len(),
+            boundary_particles: simulation.boundary.len(),
+            times: self.times,
+            references: self.references,
+            moments: self.moments,
+        })
+    }
 }
 
 /// Runs the motion of `case` from an already settled simulation and analyses it. Gives exactly
@@ -312,16 +373,68 @@ pub fn run_settled(
     case: &Case,
     observer: &mut dyn Observer,
 ) -> Result<RunResult, RunError> {
-    let end = case.motion.periods * case.period();
     let motion = run_motion(simulation, case, observer)?;
-    let (times, references, moments) = (&motion.times, &motion.references, &motion.moments);
-    let window = whole_period_window(
-        0.0,
-        *times.last().unwrap_or(&0.0),
-        case.motion.omega,
-        case.motion.transient_periods,
-    )?;
-    let omega = case.motion.omega;
+    let end = case.motion.periods * case.period();
+    analysed(motion, case, case.motion.transient_periods, end)
+}
+
+/// `run_settled`, run further while the response is not steady: while the analysed window's
+/// halves differ beyond `analysis::unsteady_warning`'s bounds, the transient grows by half the
+/// analysed periods (rounded up) and the run goes on by as much, the analysed count kept,
+/// until it is steady or `max_periods` in all would be passed. Returns the result and the
+/// transient periods it ended with. A window of one period has no halves: it is not extended.
+pub fn run_settled_until_steady(
+    simulation: Simulation,
+    case: &Case,
+    max_periods: Real,
+    observer: &mut dyn Observer,
+) -> Result<(RunResult, Real), RunError> {
+    let (omega, period) = (case.motion.omega, case.period());
+    let analysed_periods = case.motion.periods - case.motion.transient_periods;
+    let extension = (analysed_periods / 2.0).ceil().max(1.0);
+    let mut transient = case.motion.transient_periods;
+    let mut recording = Recording::start(
+        simulation,
+        crate::motion::TankMotion::of_case(case),
+        case.phase_reference(),
+    );
+    let mut total = case.motion.periods;
+    let mut end;
+    loop {
+        end = total * period;
+        recording.advance(end, observer)?;
+        let unsteady = recording.look(|times, references, moments| {
+            let (response, spread) = window_response(times, references, moments, omega, transient)?;
+            Ok::<_, RunError>(spread.is_some_and(|s| {
+                unsteady_warning(
+                    response.moment.amplitude,
+                    s.amplitude,
+                    s.amplitude_drift,
+                    s.phase_lag_drift.to_degrees(),
+                )
+                .is_some()
+            }))
+        })?;
+        if !unsteady || total + extension > max_periods + 1e-9 {
+            break;
+        }
+        transient += extension;
+        total += extension;
+    }
+    let motion = recording.finish(observer)?;
+    Ok((analysed(motion, case, transient, end)?, transient))
+}
+
+/// The first harmonic over the whole periods after `transient_periods`, and the single
+/// periods' spread.
+fn window_response(
+    times: &[Real],
+    references: &[Real],
+    moments: &[Real],
+    omega: Real,
+    transient_periods: Real,
+) -> Result<(Response, Option<PeriodSpread>), RunError> {
+    let window = whole_period_window(0.0, *times.last().unwrap_or(&0.0), omega, transient_periods)?;
     let response = match response(times, references, moments, omega, window) {
         Ok(response) => response,
         // No motion at ω to lag behind (e.g. a tabulated motion only): the moment's first
@@ -344,6 +457,24 @@ pub fn run_settled(
     } else {
         None
     };
+    Ok((response, spread))
+}
+
+/// The run's result from its motion's samples up to t = `end` (s), analysed after
+/// `transient_periods`.
+fn analysed(
+    motion: Motion,
+    case: &Case,
+    transient_periods: Real,
+    end: Real,
+) -> Result<RunResult, RunError> {
+    let (response, spread) = window_response(
+        &motion.times,
+        &motion.references,
+        &motion.moments,
+        case.motion.omega,
+        transient_periods,
+    )?;
     Ok(RunResult {
         response,
         phase_reference: case.phase_reference(),

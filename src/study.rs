@@ -8,7 +8,7 @@ use crate::case::{fnv1a, Case, CaseError};
 use crate::folders::{write_case_files, FolderError, FolderLock};
 use crate::sweep::{
     run_jobs, FrequencyResult, SweepError, SweepFolder, SweepJob, SweepObserver, SweepOutcome,
-    RESULTS_HEADER,
+    Windows, RESULTS_HEADER,
 };
 use crate::Real;
 use serde::{Deserialize, Serialize};
@@ -45,6 +45,10 @@ pub struct StudyFile {
     /// Factor on the window policy's analysed periods (as `slosh sweep --window-scale`).
     #[serde(default = "one")]
     pub window_scale: Real,
+    /// Runs each frequency further while it drifts, up to this factor on its policy's periods
+    /// (as `slosh sweep --until-steady`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_steady: Option<Real>,
     /// A full grid over these axes (dotted case fields); the grid runs in the keys' sorted order.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axes: Option<BTreeMap<String, Axis>>,
@@ -282,13 +286,13 @@ impl Study {
 
     /// Checks a study against its base case and expands it into groups.
     pub fn new(file: StudyFile, base: Case) -> Result<Study, StudyError> {
-        if !(file.window_scale.is_finite() && file.window_scale > 0.0 && file.window_scale <= 100.0)
-        {
-            return Err(StudyError::Invalid(format!(
-                "window_scale = {}: must be a factor in (0, 100]",
-                file.window_scale
-            )));
-        }
+        let windows = Windows {
+            scale: file.window_scale,
+            until_steady: file.until_steady,
+        };
+        windows
+            .check("window_scale", "until_steady")
+            .map_err(StudyError::Invalid)?;
         let points: Vec<Vec<(String, toml::Value)>> = match (&file.axes, &file.points) {
             (Some(_), Some(_)) => {
                 return Err(StudyError::Invalid(
@@ -379,6 +383,14 @@ impl Study {
         })
     }
 
+    /// How each frequency's window is set (`window_scale`, `until_steady`).
+    pub fn windows(&self) -> Windows {
+        Windows {
+            scale: self.file.window_scale,
+            until_steady: self.file.until_steady,
+        }
+    }
+
     /// The number of points (runs).
     pub fn points(&self) -> usize {
         self.groups.iter().map(|g| g.omegas.len()).sum()
@@ -389,6 +401,10 @@ impl Study {
     pub fn fingerprint(&self) -> u64 {
         let mut hash = fnv1a(0xcbf29ce484222325, &self.base.fingerprint().to_le_bytes());
         hash = fnv1a(hash, &self.file.window_scale.to_bits().to_le_bytes());
+        // Absent, the hash is that of a study stored before `until_steady` existed.
+        if let Some(factor) = self.file.until_steady {
+            hash = fnv1a(hash, &factor.to_bits().to_le_bytes());
+        }
         for g in &self.groups {
             hash = fnv1a(hash, point_text(&g.overrides).as_bytes());
             for w in &g.omegas {
@@ -562,7 +578,7 @@ pub fn run_study<'o>(
             observer: observer(k),
         })
         .collect();
-    let outcomes = run_jobs(&jobs, study.file.window_scale, force);
+    let outcomes = run_jobs(&jobs, study.windows(), force);
     let rows = write_study_csv(folder, study, &groups)?;
     Ok(StudyOutcome {
         groups: outcomes?,

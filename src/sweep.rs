@@ -7,7 +7,9 @@ use crate::folders::{holds_run, holds_sweep, write_case_files, FolderError, Fold
 pub use crate::io::Snapshot;
 use crate::io::{write_atomically, RunWriter};
 use crate::motion::Dof;
-use crate::run::{run_settled, settle, Observer, RunError, Sample, Silent};
+use crate::run::{
+    run_settled, run_settled_until_steady, settle, Observer, RunError, Sample, Silent,
+};
 use crate::solver::Simulation;
 use crate::Real;
 use rayon::prelude::*;
@@ -88,6 +90,52 @@ impl MotionWindow {
     }
 }
 
+/// How a sweep sets each frequency's window: the policy's (`window_policy`) with its analysed
+/// periods times `scale` (`--window-scale`), and with `until_steady` run further while the
+/// response still drifts (`run::run_settled_until_steady`), up to `until_steady` times the
+/// policy's periods in all (`--until-steady`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Windows {
+    /// The factor on the policy's analysed periods.
+    pub scale: Real,
+    /// The most periods a frequency may run, as a multiple of its policy's; None: the policy's.
+    pub until_steady: Option<Real>,
+}
+
+/// A bare factor is the policy's windows scaled by it (`Windows::scaled`).
+impl From<Real> for Windows {
+    fn from(scale: Real) -> Self {
+        Self::scaled(scale)
+    }
+}
+
+impl Windows {
+    /// The policy's windows with the analysed periods times `scale`, never extended.
+    pub fn scaled(scale: Real) -> Self {
+        Self {
+            scale,
+            until_steady: None,
+        }
+    }
+
+    /// Refuses a scale outside (0, 100] or an `until_steady` factor outside [1, 100], naming
+    /// them as given (`--window-scale` on the command line, `window_scale` in a study file).
+    pub fn check(&self, scale_name: &str, until_steady_name: &str) -> Result<(), String> {
+        if !(self.scale.is_finite() && self.scale > 0.0 && self.scale <= 100.0) {
+            return Err(format!(
+                "{scale_name} must be a factor in (0, 100], got {}",
+                self.scale
+            ));
+        }
+        match self.until_steady {
+            Some(f) if !(f.is_finite() && (1.0..=100.0).contains(&f)) => Err(format!(
+                "{until_steady_name} must be a factor in [1, 100] on the policy's periods, got {f}"
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// The window policy. With T = 2π/ω and T_1 = 2π/ω_1 the first sloshing period:
 /// - from ω_1/2 up: free sloshing excited by the start decays over a few T_1, so the transient
 ///   is max(3, ⌈2 T_1/T⌉) periods; max(3, ⌈4 T_1/T⌉) periods are analysed (at high ω the
@@ -164,6 +212,10 @@ pub struct FrequencyResult {
     pub case_fingerprint: String,
     /// The factor on the policy's analysed periods (`--window-scale`).
     pub window_scale: Real,
+    /// `--until-steady`'s factor, if the window could grow (`Windows`); None in a result of the
+    /// policy's window, and in one stored before the option existed.
+    #[serde(default)]
+    pub until_steady: Option<Real>,
     /// Fingerprint (hex) of this frequency's whole computation: the sweep case at this exact ω
     /// with its window (and motion table): a stored result is reused only for the same one.
     pub computation_fingerprint: String,
@@ -204,11 +256,23 @@ impl FrequencyResult {
 
 /// The fingerprint (hex) of one frequency's computation: the frequency's case (exact ω, its
 /// window from the policy and `window_scale`, the motion table's contents).
-pub fn computation_fingerprint(case: &Case, omega: Real, window_scale: Real) -> String {
-    format!(
-        "{:016x}",
-        frequency_case(case, omega, window_scale).0.fingerprint()
-    )
+/// With `until_steady` its factor is part of it; without, the fingerprint is the frequency
+/// case's alone, as stored before the option existed.
+pub fn computation_fingerprint(case: &Case, omega: Real, windows: impl Into<Windows>) -> String {
+    let windows = windows.into();
+    let fingerprint = frequency_case(case, omega, windows.scale).0.fingerprint();
+    let fingerprint = match windows.until_steady {
+        None => fingerprint,
+        Some(factor) => crate::case::fnv1a(
+            fnv1a_text(fingerprint, "until_steady"),
+            &factor.to_bits().to_le_bytes(),
+        ),
+    };
+    format!("{fingerprint:016x}")
+}
+
+fn fnv1a_text(hash: u64, text: &str) -> u64 {
+    crate::case::fnv1a(hash, text.as_bytes())
 }
 
 /// A stored result that is not used, and why (it is recomputed when its ω is asked for).
@@ -536,8 +600,11 @@ impl SweepFolder {
             return Err(Rejected {
                 path,
                 reason: format!(
-                    "it was computed with another window (--window-scale {}) or motion table",
-                    result.window_scale
+                    "it was computed with another window (--window-scale {}{}) or motion table",
+                    result.window_scale,
+                    result
+                        .until_steady
+                        .map_or(String::new(), |f| format!(", --until-steady {f}"))
                 ),
             });
         }
@@ -679,11 +746,12 @@ pub struct SweepPlan {
 pub fn plan(
     case: &Case,
     asked: &[Real],
-    window_scale: Real,
+    windows: impl Into<Windows>,
     surface_targets: &[Real],
     concurrent: usize,
     allow_large: bool,
 ) -> Result<SweepPlan, SweepError> {
+    let windows = windows.into();
     let refuse = |message: String| Err(SweepError::Plan(message));
     if asked.len() > MAX_FREQUENCIES {
         return refuse(format!(
@@ -696,18 +764,18 @@ pub fn plan(
             "every frequency must be a positive number of rad/s, got {bad}"
         ));
     }
-    if !(window_scale.is_finite() && window_scale > 0.0 && window_scale <= 100.0) {
-        return refuse(format!(
-            "--window-scale must be a factor in (0, 100], got {window_scale}"
-        ));
-    }
+    windows
+        .check("--window-scale", "--until-steady")
+        .map_err(SweepError::Plan)?;
     if case.motion.roll_amplitude_deg == 0.0 && case.reference_component().is_none() {
         return refuse("the case has no motion to sweep: motion.roll_amplitude_deg is 0 and no [[motion.harmonic]] component runs at motion.omega".into());
     }
     let omegas = unique_omegas(asked);
     let concurrent = concurrent.clamp(1, omegas.len().max(1));
     for &omega in &omegas {
-        let frequency_case = validated_frequency_case(case, omega, window_scale)?;
+        let mut frequency_case = validated_frequency_case(case, omega, windows.scale)?;
+        // The memory of the longest run it may become.
+        frequency_case.motion.periods *= windows.until_steady.unwrap_or(1.0);
         crate::resources::check(
             &frequency_case,
             concurrent,
@@ -829,7 +897,7 @@ impl Observer for FrequencyObserver<'_> {
 pub fn run_sweep(
     case: &Case,
     omegas: &[Real],
-    window_scale: Real,
+    windows: impl Into<Windows>,
     folder: &SweepFolder,
     force: bool,
     surface_omegas: &[Real],
@@ -842,7 +910,7 @@ pub fn run_sweep(
         surface_omegas: surface_omegas.to_vec(),
         observer,
     };
-    let mut outcomes = run_jobs(&[job], window_scale, force)?;
+    let mut outcomes = run_jobs(&[job], windows.into(), force)?;
     Ok(outcomes.remove(0))
 }
 
@@ -862,8 +930,8 @@ pub struct SweepJob<'a> {
 
 /// The estimated cost of one frequency (particles × time steps), to start the longest first:
 /// runs differ several-fold in cost, and a long one started last would leave the others idle.
-pub fn frequency_cost(case: &Case, omega: Real, window_scale: Real) -> Real {
-    let e = crate::resources::estimate(&frequency_case(case, omega, window_scale).0);
+pub fn frequency_cost(case: &Case, omega: Real, windows: Windows) -> Real {
+    let e = crate::resources::estimate(&frequency_case(case, omega, windows.scale).0);
     (e.fluid_particles + e.boundary_particles) * e.steps
 }
 
@@ -871,18 +939,18 @@ pub fn frequency_cost(case: &Case, omega: Real, window_scale: Real) -> Real {
 /// its observer and fills `outcome`'s merged and skipped counts.
 fn pending_frequencies(
     job: &SweepJob,
-    window_scale: Real,
+    windows: Windows,
     force: bool,
     outcome: &mut SweepOutcome,
 ) -> Result<Vec<Real>, SweepError> {
     let omegas = unique_omegas(&job.omegas);
     outcome.merged_duplicates = job.omegas.len() - omegas.len();
     for &omega in &omegas {
-        validated_frequency_case(job.case, omega, window_scale)?;
+        validated_frequency_case(job.case, omega, windows.scale)?;
     }
     let mut pending = Vec::new();
     for &omega in &omegas {
-        let computation = computation_fingerprint(job.case, omega, window_scale);
+        let computation = computation_fingerprint(job.case, omega, windows);
         match job.folder.reusable(omega, &computation) {
             Ok(Some(result)) if !force => {
                 job.observer.finished(&result, false);
@@ -916,14 +984,14 @@ pub fn settled_state(case: &Case) -> Result<Simulation, RunError> {
 pub fn compute_frequency(
     job: &SweepJob,
     omega: Real,
-    window_scale: Real,
+    windows: Windows,
     settled: &Simulation,
 ) -> Result<FrequencyResult, SweepError> {
     let capture = job.surface_omegas.iter().any(|s| (s - omega).abs() < 1e-9);
     let outcome = run_one(
         job.case,
         omega,
-        window_scale,
+        windows,
         job.folder,
         settled,
         capture,
@@ -935,7 +1003,7 @@ pub fn compute_frequency(
             // The simulation itself failed: the folder keeps why, beside the missing result.
             job.folder.write_failure(&FailureRecord {
                 omega,
-                computation_fingerprint: computation_fingerprint(job.case, omega, window_scale),
+                computation_fingerprint: computation_fingerprint(job.case, omega, windows),
                 error: error.to_string(),
             })?;
             return Err(SweepError::Run { omega, error });
@@ -954,16 +1022,16 @@ pub type Point = (usize, Real);
 /// so far (merged and skipped frequencies).
 pub fn pending_points(
     jobs: &[SweepJob],
-    window_scale: Real,
+    windows: Windows,
     force: bool,
 ) -> Result<(Vec<SweepOutcome>, Vec<Point>), SweepError> {
     let mut outcomes: Vec<SweepOutcome> = jobs.iter().map(|_| SweepOutcome::default()).collect();
     let mut pending: Vec<(usize, Real)> = Vec::new();
     for (k, job) in jobs.iter().enumerate() {
-        let omegas = pending_frequencies(job, window_scale, force, &mut outcomes[k])?;
+        let omegas = pending_frequencies(job, windows, force, &mut outcomes[k])?;
         pending.extend(omegas.into_iter().map(|omega| (k, omega)));
     }
-    let cost = |&(k, omega): &(usize, Real)| frequency_cost(jobs[k].case, omega, window_scale);
+    let cost = |&(k, omega): &(usize, Real)| frequency_cost(jobs[k].case, omega, windows);
     pending.sort_by(|a, b| cost(b).total_cmp(&cost(a)));
     Ok((outcomes, pending))
 }
@@ -973,10 +1041,10 @@ pub fn pending_points(
 /// of one frequency keeps the others.
 pub fn run_jobs(
     jobs: &[SweepJob],
-    window_scale: Real,
+    windows: Windows,
     force: bool,
 ) -> Result<Vec<SweepOutcome>, SweepError> {
-    let (mut outcomes, pending) = pending_points(jobs, window_scale, force)?;
+    let (mut outcomes, pending) = pending_points(jobs, windows, force)?;
     let mut settled: Vec<Option<Simulation>> = jobs.iter().map(|_| None).collect();
     for &(k, omega) in &pending {
         if settled[k].is_none() {
@@ -989,7 +1057,7 @@ pub fn run_jobs(
     let computed = Mutex::new(Vec::new());
     pending.par_iter().with_max_len(1).for_each(|&(k, omega)| {
         let state = settled[k].as_ref().expect("settled above");
-        match compute_frequency(&jobs[k], omega, window_scale, state) {
+        match compute_frequency(&jobs[k], omega, windows, state) {
             Ok(_) => computed.lock().expect("not poisoned").push((k, omega)),
             Err(error) => failures.lock().expect("not poisoned").push(error),
         }
@@ -1015,13 +1083,13 @@ pub fn run_jobs(
 fn run_one(
     case: &Case,
     omega: Real,
-    window_scale: Real,
+    windows: Windows,
     folder: &SweepFolder,
     settled: &Simulation,
     capture_surface: bool,
     observer: &dyn SweepObserver,
 ) -> Result<FrequencyResult, SweepError> {
-    let (run_case, window) = frequency_case(case, omega, window_scale);
+    let (run_case, mut window) = frequency_case(case, omega, windows.scale);
     let quasi_static = run_case.quasi_static_amplitude();
     let end = run_case.motion.periods * run_case.period();
     observer.started(omega, end);
@@ -1036,8 +1104,20 @@ fn run_one(
         sweep: observer,
     };
     let started = Instant::now();
-    let run = run_settled(settled.clone(), &run_case, &mut frequency_observer)
-        .map_err(|error| SweepError::Run { omega, error })?;
+    let run = match windows.until_steady {
+        None => run_settled(settled.clone(), &run_case, &mut frequency_observer),
+        Some(factor) => run_settled_until_steady(
+            settled.clone(),
+            &run_case,
+            factor * window.periods(),
+            &mut frequency_observer,
+        )
+        .map(|(run, transient_periods)| {
+            window.transient_periods = transient_periods;
+            run
+        }),
+    }
+    .map_err(|error| SweepError::Run { omega, error })?;
     let wall_seconds = started.elapsed().as_secs_f64();
     frequency_observer
         .writer
@@ -1075,8 +1155,9 @@ fn run_one(
         steps: run.motion.steps,
         wall_seconds,
         case_fingerprint: folder.fingerprint.clone(),
-        window_scale,
-        computation_fingerprint: computation_fingerprint(case, omega, window_scale),
+        window_scale: windows.scale,
+        until_steady: windows.until_steady,
+        computation_fingerprint: computation_fingerprint(case, omega, windows),
         series_checksum: checksum(&series),
         checksum: String::new(),
     };

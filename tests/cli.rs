@@ -269,6 +269,8 @@ fn sweep_refuses_bad_frequency_lists() {
         (&["sweep", "--range", "1:2:0"][..], "COUNT"),
         (&["sweep", "--omegas", "1.0,-2.0"][..], "-2"),
         (&["sweep", "--window-scale", "0"][..], "--window-scale"),
+        (&["sweep", "--until-steady", "0.5"][..], "--until-steady"),
+        (&["sweep", "--until-steady", "NaN"][..], "got NaN"),
         (&["validate", "--refine", "0", "--list"][..], "--refine"),
         (&["validate", "--refine", "NaN", "--list"][..], "got NaN"),
         (

@@ -375,6 +375,7 @@ fn a_study_over_roll_amplitudes_is_the_set_of_sweeps() {
     let file = slosh::study::StudyFile {
         case: None,
         window_scale: 1.0,
+        until_steady: None,
         axes: Some(axes),
         points: None,
     };

@@ -145,6 +145,10 @@ case = "case.toml"
             "[axes]\n\"motion.omega\" = { range = [1.0, 2.0, 1e12] }\n",
             "range",
         ),
+        (
+            "until_steady = 0.5\n[axes]\n\"motion.omega\" = [1.0]\n",
+            "until_steady must be a factor in [1, 100]",
+        ),
     ] {
         let bad = write_study(&dir, &format!("case = \"case.toml\"\n{text}"));
         let out = slosh(&[

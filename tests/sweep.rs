@@ -428,3 +428,84 @@ fn a_computed_frequency_clears_its_old_failure_record() {
     assert!(folder.failure(omega).is_none());
     assert!(!folder.failure_path(omega).exists());
 }
+
+#[test]
+fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
+    let case = small_case();
+    // Near ω_1 = 8.2 rad/s the response starts slowly: here the policy's windows at 8.2 and 9
+    // rad/s differ between their halves by more than 3% (measured when the test was written),
+    // the one at 16 rad/s does not.
+    let omegas = [8.2, 9.0, 16.0];
+    let windows = slosh::sweep::Windows {
+        scale: 1.0,
+        until_steady: Some(3.0),
+    };
+    let (policy_dir, steady_dir) = (scratch("policy"), scratch("until-steady"));
+    let policy_folder = SweepFolder::open(&policy_dir, &case).unwrap();
+    let policy = run_sweep(&case, &omegas, 1.0, &policy_folder, false, &[], &QuietSweep).unwrap();
+    let steady_folder = SweepFolder::open(&steady_dir, &case).unwrap();
+    let steady = run_sweep(
+        &case,
+        &omegas,
+        windows,
+        &steady_folder,
+        false,
+        &[],
+        &QuietSweep,
+    )
+    .unwrap();
+    let mut extended = 0;
+    for (p, s) in policy.results.iter().zip(&steady.results) {
+        assert_eq!(p.omega, s.omega);
+        assert_eq!(s.until_steady, Some(3.0));
+        assert_eq!(s.window.analysed_periods, p.window.analysed_periods);
+        if p.unsteady_warning().is_none() {
+            // Steady in the policy's window: the same run, the same numbers.
+            assert_eq!(physics(p), physics(s), "ω = {}", p.omega);
+            assert_eq!(s.window, p.window);
+            continue;
+        }
+        extended += 1;
+        // Run on by half windows (rounded up) until steady or the next step would pass 3×.
+        let step = (p.window.analysed_periods / 2.0).ceil();
+        let added = s.window.transient_periods - p.window.transient_periods;
+        assert!(
+            added >= step && (added / step).fract() == 0.0,
+            "ω = {}: {added}",
+            s.omega
+        );
+        let cap = 3.0 * p.window.periods();
+        assert!(
+            s.unsteady_warning().is_none() || s.window.periods() + step > cap,
+            "ω = {}: stopped unsteady at {} of at most {cap} periods",
+            s.omega,
+            s.window.periods()
+        );
+        assert!(s.window.periods() <= cap);
+        // It went on from where the policy's run stopped: the same time series before then.
+        let series =
+            |folder: &SweepFolder| std::fs::read_to_string(folder.series_path(p.omega)).unwrap();
+        let (before, after) = (series(&policy_folder), series(&steady_folder));
+        let end = p.window.periods() * 2.0 * std::f64::consts::PI / p.omega;
+        let rows_before = |text: &str| -> Vec<String> {
+            text.lines()
+                .skip(1)
+                .filter(|row| row.split(',').next().unwrap().parse::<Real>().unwrap() < end - 1e-9)
+                .map(str::to_string)
+                .collect()
+        };
+        assert_eq!(rows_before(&before), rows_before(&after), "ω = {}", p.omega);
+        assert!(after.lines().count() > before.lines().count());
+    }
+    assert!(
+        extended > 0,
+        "no window of {omegas:?} was unsteady: the test shows nothing"
+    );
+    // A result of the policy's window is not reused for --until-steady (nor the other way).
+    assert_ne!(
+        slosh::sweep::computation_fingerprint(&case, 16.0, 1.0),
+        slosh::sweep::computation_fingerprint(&case, 16.0, windows)
+    );
+    let _ = std::fs::remove_dir_all(&policy_dir);
+    let _ = std::fs::remove_dir_all(&steady_dir);
+}
