@@ -855,7 +855,7 @@ fn ship(case_path: &Path, sweeps: &[PathBuf], out: &Path, points: usize) -> Resu
     let case = load_case(Some(case_path))?;
     let ship = slosh::ship::ShipSection::of_case(&case, case_path)?;
     let loaded = slosh::ship::load_sweeps(sweeps, &case)?;
-    for warning in &loaded.warnings {
+    for warning in loaded.warnings.iter().chain(&loaded.unsteady) {
         eprintln!("warning: {warning}");
     }
     let study = slosh::ship::study(&ship, &loaded.table, points)?;

@@ -426,6 +426,9 @@ pub struct LoadedSweeps {
     pub table: TankTable,
     /// Result files left out of a folder (failed their checks), as messages.
     pub warnings: Vec<String>,
+    /// The results used whose window had not settled (`FrequencyResult::unsteady_warning`),
+    /// as messages naming the folder and ω.
+    pub unsteady: Vec<String>,
 }
 
 /// `dirs` with every study folder (one holding `study.toml`) replaced by its groups' sweep
@@ -457,7 +460,7 @@ pub fn expand_studies(dirs: &[PathBuf]) -> Vec<PathBuf> {
 /// no motion table) of the tank and liquid of `case`.
 pub fn load_sweeps(dirs: &[PathBuf], case: &Case) -> Result<LoadedSweeps, ShipError> {
     let mut sweeps = Vec::new();
-    let mut warnings = Vec::new();
+    let (mut warnings, mut unsteady) = (Vec::new(), Vec::new());
     for dir in &expand_studies(dirs) {
         let folder_error = |message: String| ShipError::Folder {
             folder: dir.display().to_string(),
@@ -507,6 +510,10 @@ pub fn load_sweeps(dirs: &[PathBuf], case: &Case) -> Result<LoadedSweeps, ShipEr
             error,
         })?;
         warnings.extend(stored.rejected.iter().map(|r| format!("{r}")));
+        unsteady.extend(stored.results.iter().filter_map(|r| {
+            r.unsteady_warning()
+                .map(|w| format!("{}, ω = {} rad/s: {w}", dir.display(), r.omega))
+        }));
         sweeps.push(AmplitudeSweep {
             roll_amplitude: swept.roll_amplitude(),
             points: stored.results.iter().map(TankPoint::from).collect(),
@@ -516,6 +523,7 @@ pub fn load_sweeps(dirs: &[PathBuf], case: &Case) -> Result<LoadedSweeps, ShipEr
     Ok(LoadedSweeps {
         table: TankTable::new(sweeps)?,
         warnings,
+        unsteady,
     })
 }
 
