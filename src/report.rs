@@ -100,7 +100,12 @@ struct SphPoints {
     label: String,
     points: Vec<(Real, Real)>,
     bars: Vec<(Real, Real, Real)>,
+    /// The points whose window had not settled (`FrequencyResult::unsteady_warning`), ringed.
+    unsteady: Vec<(Real, Real)>,
 }
+
+/// The legend of the rings around points whose window had not settled.
+const UNSTEADY_LABEL: &str = "ringed: window not settled (halves differ > 3% or 3°)";
 
 /// The marker shape of an SPH series.
 #[derive(Clone, Copy)]
@@ -286,6 +291,25 @@ impl Figure for Chart<'_> {
                 }
             }
         }
+        // Rings around the points whose window had not settled, in red, one legend entry.
+        let ringed: Vec<(Real, Real)> = self
+            .sph
+            .iter()
+            .flat_map(|s| s.unsteady.iter().copied())
+            .filter(|_| self.markers)
+            .collect();
+        if !ringed.is_empty() {
+            let ring = RED.stroke_width(2);
+            chart
+                .draw_series(
+                    ringed
+                        .iter()
+                        .map(|p| Circle::new(*p, MARKER_SIZE + 4, ring)),
+                )
+                .map_err(|e| e.to_string())?
+                .label(UNSTEADY_LABEL)
+                .legend(move |(x, y)| Circle::new((x + 10, y), MARKER_SIZE + 4, ring));
+        }
         if !self.reference.is_empty() {
             chart
                 .draw_series(
@@ -313,6 +337,10 @@ impl Figure for Chart<'_> {
         if labelled_bars.is_some() {
             drawn.push(&bar_ends);
             labels.push(bars_label);
+        }
+        if !ringed.is_empty() {
+            drawn.push(&ringed);
+            labels.push(UNSTEADY_LABEL);
         }
         if !self.reference.is_empty() {
             // Each triangle on its own, not joined.
@@ -472,6 +500,12 @@ fn series_points(
                         .map(|d| (x, y - d, y + d))
                 })
                 .collect(),
+            unsteady: s
+                .results
+                .iter()
+                .filter(|r| r.unsteady_warning().is_some())
+                .map(&point)
+                .collect(),
         })
         .collect()
 }
@@ -591,6 +625,7 @@ pub fn draw_comparison(
                 label: "SPH (slosh)".to_string(),
                 points: simulated.to_vec(),
                 bars: Vec::new(),
+                unsteady: Vec::new(),
             }],
             reference: measured.to_vec(),
             line: None,

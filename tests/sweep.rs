@@ -152,16 +152,42 @@ fn report_rebuilds_every_figure() {
             "{name}.svg"
         );
     }
-    // Three SPH points (plus one legend marker) and two reference triangles (plus one).
+    // Three SPH points (plus one legend marker) and two reference triangles (plus one); a
+    // hollow ring (plus one in the legend) around each point whose window's halves differ by
+    // more than 3% of its amplitude or 3°, read from results.csv's drift columns.
     let amplitude = std::fs::read_to_string(figures.join("amplitude.svg")).unwrap();
-    assert_eq!(amplitude.matches("<circle").count(), 3 + 1, "SPH points");
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(results.lines().count(), 1 + 3);
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    let unsteady = results
+        .lines()
+        .skip(1)
+        .filter(|row| {
+            let cells: Vec<&str> = row.split(',').collect();
+            let value = |name: &str| cells[at(name)].parse::<Real>().unwrap();
+            (value("amplitude_drift_Nm") / value("amplitude_Nm")).abs() > 0.03
+                || value("phase_lag_drift_deg").abs() > 3.0
+        })
+        .count();
+    let circles: Vec<&str> = amplitude.split("<circle").skip(1).collect();
+    let rings = circles
+        .iter()
+        .filter(|c| c.contains("fill=\"none\""))
+        .count();
+    let rings_expected = if unsteady > 0 { unsteady + 1 } else { 0 };
+    assert_eq!(rings, rings_expected, "rings of unsettled points");
+    assert_eq!(circles.len() - rings, 3 + 1, "SPH points");
+    assert_eq!(
+        amplitude.contains("window not settled"),
+        unsteady > 0,
+        "the rings' legend"
+    );
     assert_eq!(
         amplitude.matches("<polygon").count(),
         2 + 1,
         "reference points"
     );
-    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    assert_eq!(results.lines().count(), 1 + 3);
     // The linear-theory column holds the library's value at each row's ω (written to 7
     // significant digits: 1e-6), and the figures draw it with its label.
     let column = results
