@@ -1097,14 +1097,12 @@ impl slosh::sweep::SweepObserver for SweepBars {
         self.overall.inc(1);
         let how = if computed { "computed" } else { "already done" };
         self.multi.suspend(|| {
+            // An unsettled window is marked here and warned about with the figures, at the end.
             say!(
                 "ω = {} rad/s: {} ({how})",
                 result.omega,
                 response_text(result)
-            );
-            if let Some(warning) = result.unsteady_warning() {
-                eprintln!("warning: ω = {} rad/s: {warning}", result.omega);
-            }
+            )
         });
     }
 }
@@ -1229,8 +1227,17 @@ impl slosh::sweep::SweepObserver for StudyBars {
     }
 }
 
-/// "amplitude A N·m, phase lag φ°", with the single periods' standard deviations where measured.
+/// "amplitude A N·m, phase lag φ°", with the single periods' standard deviations where measured,
+/// and a mark when the window had not settled.
 fn response_text(result: &slosh::sweep::FrequencyResult) -> String {
+    let text = response_numbers(result);
+    match result.unsteady_warning() {
+        Some(_) => format!("{text}; window not settled"),
+        None => text,
+    }
+}
+
+fn response_numbers(result: &slosh::sweep::FrequencyResult) -> String {
     match (result.amplitude_period_sd_nm, result.phase_lag_period_sd_deg) {
         (Some(amplitude_sd), Some(lag_sd)) => format!(
             "amplitude {:.4} N·m, phase lag {:.1}°; from period to period ± {amplitude_sd:.4} N·m, ± {lag_sd:.1}° over {} periods",
