@@ -128,6 +128,21 @@ fn run_writes_outputs_and_analyze_agrees() {
         "{analyzed}"
     );
     assert!((summary_value(&analyzed, "phase_lag_period_sd_deg") - lag_sd).abs() < 1e-2);
+    // With two periods the halves are the periods themselves: |a₂ − a₁| = √2 × their sample
+    // standard deviation, in the summary (4 significant digits each: 1e-3) and from `analyze`.
+    let drift = summary_value(&summary, "amplitude_drift_Nm") / width;
+    let lag_drift = summary_value(&summary, "phase_lag_drift_deg");
+    assert!(
+        (drift.abs() / (2f64.sqrt() * amplitude_sd) - 1.0).abs() < 1e-3,
+        "{summary}"
+    );
+    assert!(
+        (lag_drift.abs() - 2f64.sqrt() * lag_sd).abs() < 2e-2,
+        "{summary}"
+    );
+    let analyzed_drift = summary_value(&analyzed, "moment_amplitude_drift");
+    assert!((analyzed_drift / drift - 1.0).abs() < 1e-3, "{analyzed}");
+    assert!((summary_value(&analyzed, "phase_lag_drift_deg") - lag_drift).abs() < 1e-2);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
