@@ -460,8 +460,8 @@ fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
     let case = small_case();
     // Near ω_1 = 8.2 rad/s the response starts slowly: here the policy's windows at 8.2 and 9
     // rad/s differ between their halves by more than 3% (measured when the test was written),
-    // the one at 16 rad/s does not.
-    let omegas = [8.2, 9.0, 16.0];
+    // the one at 16 rad/s does not; at 2.5 rad/s one period is analysed, which has no halves.
+    let omegas = [2.5, 8.2, 9.0, 16.0];
     let windows = slosh::sweep::Windows {
         scale: 1.0,
         until_steady: Some(3.0),
