@@ -170,7 +170,7 @@ fn report_rebuilds_every_figure() {
                 || value("phase_lag_drift_deg").abs() > 3.0
         })
         .count();
-    let circles: Vec<&str> = amplitude.split("<circle").skip(1).collect();
+    let circles = common::svg_elements(&amplitude, "circle");
     let rings = circles
         .iter()
         .filter(|c| c.contains("fill=\"none\""))
@@ -341,11 +341,18 @@ fn report_compares_a_second_wall_model_of_the_same_tank() {
         assert!(svg.contains(dummy_label), "{name}.svg: second label");
     }
     // The second sweep's two points and its legend marker are squares (`<rect`), the first's
-    // stay circles; the linear theory and the quasi-static line are drawn once.
+    // stay filled circles (hollow ones ring the unsettled points of either sweep); the linear
+    // theory and the quasi-static line are drawn once.
     let compared = svg_of("amplitude").unwrap();
     let count = |svg: &str, what: &str| svg.matches(what).count();
+    let filled_circles = |svg: &str| {
+        common::svg_elements(svg, "circle")
+            .into_iter()
+            .filter(|c| !c.contains("fill=\"none\""))
+            .count()
+    };
     assert_eq!(count(&compared, "<rect"), count(&alone, "<rect") + 2 + 1);
-    assert_eq!(count(&compared, "<circle"), 2 + 1);
+    assert_eq!(filled_circles(&compared), 2 + 1);
     assert_eq!(count(&compared, "linear theory at θa"), 1);
     assert_eq!(count(&compared, "\nquasi-static\n"), 1);
     // Another tank: refused before drawing, naming the field and both folders.

@@ -215,3 +215,11 @@ pub fn scratch(name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// The attribute text of every `<name …>` element of an SVG document (up to its closing `>`).
+pub fn svg_elements<'a>(svg: &'a str, name: &str) -> Vec<&'a str> {
+    svg.split(&format!("<{name} "))
+        .skip(1)
+        .map(|element| &element[..element.find('>').unwrap_or(element.len())])
+        .collect()
+}
