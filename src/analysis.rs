@@ -331,6 +331,19 @@ pub struct PeriodSpread {
     pub phase_lag_drift: Real,
 }
 
+impl PeriodSpread {
+    /// `unsteady_warning` for this spread of a response whose window amplitude is `amplitude`
+    /// (the moment's units).
+    pub fn unsteady_warning(&self, amplitude: Real) -> Option<String> {
+        unsteady_warning(
+            amplitude,
+            self.amplitude,
+            self.amplitude_drift,
+            self.phase_lag_drift.to_degrees(),
+        )
+    }
+}
+
 /// A response whose window's halves differ by more than this fraction of its amplitude is
 /// reported as unsteady: the convergence tolerance (3%), which a window drifting by
 /// more cannot resolve.
@@ -720,6 +733,16 @@ mod tests {
         (times, angles, moments)
     }
 
+    /// The period spread of `piecewise_response` over all its periods, the lags in degrees.
+    fn spread_of(omega: Real, amplitudes: &[Real], lags_deg: &[Real]) -> PeriodSpread {
+        let lags: Vec<Real> = lags_deg.iter().map(|l| l.to_radians()).collect();
+        let (times, angles, moments) = piecewise_response(omega, amplitudes, &lags);
+        let window = whole_period_window(0.0, *times.last().unwrap(), omega, 0.0).unwrap();
+        period_spread(&times, &angles, &moments, omega, window)
+            .unwrap()
+            .unwrap()
+    }
+
     #[test]
     fn a_steady_response_has_no_period_spread() {
         let omega = 2.65;
@@ -735,12 +758,7 @@ mod tests {
         assert!(spread.phase_lag < 1e-6, "{spread:?}");
         assert!(spread.amplitude_drift.abs() < 1e-6 * 1.7, "{spread:?}");
         assert!(spread.phase_lag_drift.abs() < 1e-6, "{spread:?}");
-        let warning = unsteady_warning(
-            1.7,
-            spread.amplitude,
-            spread.amplitude_drift,
-            spread.phase_lag_drift.to_degrees(),
-        );
+        let warning = spread.unsteady_warning(1.7);
         assert_eq!(warning, None);
         // One period: nothing to compare.
         let one = whole_period_window(0.0, 2.0 * PI / omega, omega, 0.0).unwrap();
@@ -756,12 +774,7 @@ mod tests {
         let amplitudes = [1.0, 1.2, 0.9, 1.1];
         // Lags either side of the wrap at 270°: 272° is read as −88°.
         let lags_deg: [Real; 4] = [268.0, 272.0, 266.0, 270.0];
-        let lags: Vec<Real> = lags_deg.iter().map(|l| l.to_radians()).collect();
-        let (times, angles, moments) = piecewise_response(omega, &amplitudes, &lags);
-        let window = whole_period_window(0.0, *times.last().unwrap(), omega, 0.0).unwrap();
-        let spread = period_spread(&times, &angles, &moments, omega, window)
-            .unwrap()
-            .unwrap();
+        let spread = spread_of(omega, &amplitudes, &lags_deg);
         let sd = |x: &[Real]| {
             let mean = x.iter().sum::<Real>() / x.len() as Real;
             (x.iter().map(|v| (v - mean) * (v - mean)).sum::<Real>() / (x.len() - 1) as Real).sqrt()
@@ -789,25 +802,16 @@ mod tests {
         // lags (52° + 53°)/2 − (50° + 50°)/2 = 2.5°, under the 3°.
         let amplitudes = [1.00, 1.02, 9.0, 1.10, 1.12];
         let lags_deg: [Real; 5] = [50.0, 50.0, 80.0, 52.0, 53.0];
-        let lags: Vec<Real> = lags_deg.iter().map(|l| l.to_radians()).collect();
-        let (times, angles, moments) = piecewise_response(omega, &amplitudes, &lags);
-        let window = whole_period_window(0.0, *times.last().unwrap(), omega, 0.0).unwrap();
-        let spread = period_spread(&times, &angles, &moments, omega, window)
-            .unwrap()
-            .unwrap();
+        let spread = spread_of(omega, &amplitudes, &lags_deg);
         // As in the spread's test: the jumps' smearing is about 1e-4 of a jump of 8.
         assert!((spread.amplitude_drift - 0.10).abs() < 2e-3, "{spread:?}");
         assert!(
             (spread.phase_lag_drift.to_degrees() - 2.5).abs() < 0.05,
             "{spread:?}"
         );
-        let warning = unsteady_warning(
-            1.05,
-            spread.amplitude,
-            spread.amplitude_drift,
-            spread.phase_lag_drift.to_degrees(),
-        )
-        .expect("a 9.5% drift is flagged");
+        let warning = spread
+            .unsteady_warning(1.05)
+            .expect("a 9.5% drift is flagged");
         assert!(warning.contains("+9.5%"), "{warning}");
         // The lag alone past 3° is flagged too; 3% and 3° themselves are not.
         assert!(unsteady_warning(1.0, 0.0, 0.0, -3.5).is_some());

@@ -833,12 +833,7 @@ fn analyze(
                 "phase_lag_drift_deg = {:.3}",
                 spread.phase_lag_drift.to_degrees()
             );
-            if let Some(warning) = slosh::analysis::unsteady_warning(
-                r.moment.amplitude,
-                spread.amplitude,
-                spread.amplitude_drift,
-                spread.phase_lag_drift.to_degrees(),
-            ) {
+            if let Some(warning) = spread.unsteady_warning(r.moment.amplitude) {
                 eprintln!("warning: {warning}");
             }
         }

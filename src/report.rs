@@ -292,12 +292,10 @@ impl Figure for Chart<'_> {
             }
         }
         // Rings around the points whose window had not settled, in red, one legend entry.
-        let ringed: Vec<(Real, Real)> = self
-            .sph
-            .iter()
-            .flat_map(|s| s.unsteady.iter().copied())
-            .filter(|_| self.markers)
-            .collect();
+        let ringed: Vec<(Real, Real)> = match self.markers {
+            true => self.sph.iter().flat_map(|s| s.unsteady.clone()).collect(),
+            false => Vec::new(),
+        };
         if !ringed.is_empty() {
             let ring = RED.stroke_width(2);
             chart

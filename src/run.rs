@@ -2,8 +2,8 @@
 //! moment, with an observer that receives every step (for output files and progress).
 
 use crate::analysis::{
-    first_harmonic, period_spread, response, unsteady_warning, whole_period_window, AnalysisError,
-    PeriodSpread, Response,
+    first_harmonic, period_spread, response, whole_period_window, AnalysisError, PeriodSpread,
+    Response,
 };
 use crate::case::Case;
 use crate::loads::Loads;
@@ -151,14 +151,8 @@ impl RunResult {
 
     /// A warning when the response still drifts over its window (`analysis::unsteady_warning`).
     pub fn unsteady_warning(&self) -> Option<String> {
-        self.spread.and_then(|s| {
-            unsteady_warning(
-                self.response.moment.amplitude,
-                s.amplitude,
-                s.amplitude_drift,
-                s.phase_lag_drift.to_degrees(),
-            )
-        })
+        self.spread
+            .and_then(|s| s.unsteady_warning(self.response.moment.amplitude))
     }
 }
 
@@ -405,15 +399,9 @@ pub fn run_settled_until_steady(
         recording.advance(end, observer)?;
         let unsteady = recording.look(|times, references, moments| {
             let (response, spread) = window_response(times, references, moments, omega, transient)?;
-            Ok::<_, RunError>(spread.is_some_and(|s| {
-                unsteady_warning(
-                    response.moment.amplitude,
-                    s.amplitude,
-                    s.amplitude_drift,
-                    s.phase_lag_drift.to_degrees(),
-                )
-                .is_some()
-            }))
+            Ok::<_, RunError>(
+                spread.is_some_and(|s| s.unsteady_warning(response.moment.amplitude).is_some()),
+            )
         })?;
         if !unsteady || total + extension > max_periods + 1e-9 {
             break;

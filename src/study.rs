@@ -57,6 +57,16 @@ pub struct StudyFile {
     pub points: Option<Vec<BTreeMap<String, toml::Value>>>,
 }
 
+impl StudyFile {
+    /// How each frequency's window is set (`window_scale`, `until_steady`).
+    pub fn windows(&self) -> Windows {
+        Windows {
+            scale: self.window_scale,
+            until_steady: self.until_steady,
+        }
+    }
+}
+
 fn one() -> Real {
     1.0
 }
@@ -286,11 +296,7 @@ impl Study {
 
     /// Checks a study against its base case and expands it into groups.
     pub fn new(file: StudyFile, base: Case) -> Result<Study, StudyError> {
-        let windows = Windows {
-            scale: file.window_scale,
-            until_steady: file.until_steady,
-        };
-        windows
+        file.windows()
             .check("window_scale", "until_steady")
             .map_err(StudyError::Invalid)?;
         let points: Vec<Vec<(String, toml::Value)>> = match (&file.axes, &file.points) {
@@ -385,10 +391,7 @@ impl Study {
 
     /// How each frequency's window is set (`window_scale`, `until_steady`).
     pub fn windows(&self) -> Windows {
-        Windows {
-            scale: self.file.window_scale,
-            until_steady: self.file.until_steady,
-        }
+        self.file.windows()
     }
 
     /// The number of points (runs).

@@ -264,15 +264,11 @@ pub fn computation_fingerprint(case: &Case, omega: Real, windows: impl Into<Wind
     let fingerprint = match windows.until_steady {
         None => fingerprint,
         Some(factor) => crate::case::fnv1a(
-            fnv1a_text(fingerprint, "until_steady"),
+            crate::case::fnv1a(fingerprint, b"until_steady"),
             &factor.to_bits().to_le_bytes(),
         ),
     };
     format!("{fingerprint:016x}")
-}
-
-fn fnv1a_text(hash: u64, text: &str) -> u64 {
-    crate::case::fnv1a(hash, text.as_bytes())
 }
 
 /// A stored result that is not used, and why (it is recomputed when its ω is asked for).

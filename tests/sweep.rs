@@ -487,7 +487,7 @@ fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
         &QuietSweep,
     )
     .unwrap();
-    let mut extended = 0;
+    let (mut extended, mut kept) = (0, 0);
     for (p, s) in policy.results.iter().zip(&steady.results) {
         assert_eq!(p.omega, s.omega);
         assert_eq!(s.until_steady, Some(3.0));
@@ -496,6 +496,7 @@ fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
             // Steady in the policy's window: the same run, the same numbers.
             assert_eq!(physics(p), physics(s), "ω = {}", p.omega);
             assert_eq!(s.window, p.window);
+            kept += 1;
             continue;
         }
         extended += 1;
@@ -533,6 +534,10 @@ fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
     assert!(
         extended > 0,
         "no window of {omegas:?} was unsteady: the test shows nothing"
+    );
+    assert!(
+        kept > 0,
+        "every window of {omegas:?} was unsteady: the steady case is not shown"
     );
     // A result of the policy's window is not reused for --until-steady (nor the other way).
     assert_ne!(
