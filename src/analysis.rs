@@ -375,7 +375,7 @@ pub fn unsteady_warning(
              differs from the earlier half's by {:+.1}% and its lag by {lag_drift_deg:+.1}° \
              (single periods scatter by ± {:.1}%; flagged beyond {:.0}% or {UNSTEADY_LAG_DRIFT_DEG:.0}°): \
              it is still settling, or it changes from period to period more than the window \
-             averages (slosh sweep --until-steady runs such a frequency on)",
+             averages (--until-steady of slosh run and slosh sweep runs such a frequency on)",
             100.0 * relative,
             100.0 * amplitude_sd / amplitude,
             100.0 * UNSTEADY_AMPLITUDE_DRIFT,

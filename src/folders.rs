@@ -254,15 +254,19 @@ pub type Progress<'a> = &'a mut dyn FnMut(crate::Real, crate::Real, crate::Real)
 
 /// The `slosh run` command on a validated case: locks and clears `dir`, writes the case, runs
 /// it with the time series (and VTK frames every `vtk_every` s, gauges when the case has them),
-/// and saves `summary.toml`.
+/// and saves `summary.toml`. With `until_steady` (a factor checked by
+/// `run::check_until_steady`) a drifting window is run on (`run::run_case_until_steady`); the
+/// case is written as given, the summary says how many periods were added, and the same
+/// command on the written case repeats the run.
 pub fn run_in_folder(
     case: &Case,
     dir: &Path,
     vtk_every: Option<crate::Real>,
+    until_steady: Option<crate::Real>,
     progress: Progress,
 ) -> Result<RunOutcome, RunFolderError> {
     use crate::io::RunWriter;
-    use crate::run::{run_case, Observer, Sample};
+    use crate::run::{run_case, run_case_until_steady, Observer, Sample};
     let (folder, removed) = RunFolder::open(dir)?;
     folder.write_case(case)?;
     let writer = RunWriter::create(dir, case.tank.width, case.run.output_interval, vtk_every)
@@ -290,13 +294,27 @@ pub fn run_in_folder(
         progress: &mut progress,
     };
     let started = std::time::Instant::now();
-    let result = run_case(case, &mut observer);
+    let result = match until_steady {
+        None => run_case(case, &mut observer).map(|result| (result, None)),
+        Some(factor) => run_case_until_steady(case, factor, &mut observer)
+            .map(|(result, transient)| (result, Some(transient - case.motion.transient_periods))),
+    };
     // The time series is kept either way: up to the failure, or whole.
     let finished_writing = observer.writer.finish();
     let wall = started.elapsed().as_secs_f64();
     match result {
-        Ok(result) => {
-            let summary = RunSummary::finished(&result, case.motion.omega, wall);
+        Ok((result, periods_added)) => {
+            let mut summary = RunSummary::finished(&result, case.motion.omega, wall);
+            if let (Some(factor), Some(added)) = (until_steady, periods_added) {
+                summary.until_steady = Some(factor);
+                summary.periods_added = Some(added);
+                if let Some(warning) = &mut summary.warning {
+                    warning.push_str(&format!(
+                        "; it was run on to {} periods, as far as --until-steady {factor} allows",
+                        case.motion.periods + added
+                    ));
+                }
+            }
             let saved = match finished_writing {
                 Ok(()) => folder.save_summary(&summary),
                 Err(error) => Err(error.into()),

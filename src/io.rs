@@ -445,6 +445,14 @@ pub struct RunSummary {
     /// 0 when it never acted, and always 0 with repulsive walls).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub face_contact_particle_steps: Option<u64>,
+    /// The most periods the run could take, as a multiple of the case's own (`slosh run
+    /// --until-steady`); absent without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_steady: Option<Real>,
+    /// Periods run beyond the case's own while the window drifted, the transient grown by as
+    /// many (`--until-steady`); absent without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periods_added: Option<Real>,
     /// Wall-clock seconds of the whole run.
     pub wall_seconds: Real,
 }
@@ -488,6 +496,8 @@ impl RunSummary {
             fluid_particles: Some(result.motion.fluid_particles),
             boundary_particles: Some(result.motion.boundary_particles),
             face_contact_particle_steps: Some(result.motion.face_contact_particle_steps),
+            until_steady: None,
+            periods_added: None,
             wall_seconds,
         }
     }
@@ -522,6 +532,8 @@ impl RunSummary {
             fluid_particles: None,
             boundary_particles: None,
             face_contact_particle_steps: None,
+            until_steady: None,
+            periods_added: None,
             wall_seconds,
         }
     }

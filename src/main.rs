@@ -79,6 +79,11 @@ enum Command {
         /// Write VTK particle snapshots (ParaView) every T seconds of simulated time.
         #[arg(long, value_name = "T")]
         vtk_every: Option<Real>,
+        /// Runs on, half the analysed periods at a time, while the window's later half differs
+        /// from its earlier half by more than 3% or 3°, up to FACTOR times the case's periods
+        /// in all (the transient grows, the analysed periods stay).
+        #[arg(long, value_name = "FACTOR")]
+        until_steady: Option<Real>,
     },
     /// The first sloshing mode's free decay: forced roll at ω_1, a smooth stop, the tank held
     /// still; the damped frequency and damping ratio of the liquid's moment, next to the
@@ -419,6 +424,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             transient_periods,
             out,
             vtk_every,
+            until_steady,
         } => run(
             case.as_deref(),
             slosh::run::Overrides {
@@ -428,6 +434,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             },
             &out,
             vtk_every,
+            until_steady,
             allow_large,
         ),
         Command::Decay {
@@ -635,6 +642,7 @@ fn run(
     overrides: slosh::run::Overrides,
     out: &Path,
     vtk_every: Option<Real>,
+    until_steady: Option<Real>,
     allow_large: bool,
 ) -> Result<()> {
     let case = overrides
@@ -645,7 +653,14 @@ fn run(
             bail!("--vtk-every must be a positive number of seconds, got {every}");
         }
     }
-    slosh::resources::check(&case, 1, allow_large, "this run")?;
+    if let Some(factor) = until_steady {
+        slosh::run::check_until_steady(factor, "--until-steady", "the case's periods")
+            .map_err(anyhow::Error::msg)?;
+    }
+    // The resources of the longest run --until-steady may take.
+    let mut longest = case.clone();
+    longest.motion.periods *= until_steady.unwrap_or(1.0);
+    slosh::resources::check(&longest, 1, allow_large, "this run")?;
     let bar = ProgressBar::new(1000);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise}, eta {eta}]")
@@ -656,7 +671,7 @@ fn run(
         let phase = if time < 0.0 { "settling" } else { "rolling" };
         bar.set_message(format!("{phase} t = {time:.3} s of {end:.2} s"));
     };
-    let outcome = slosh::folders::run_in_folder(&case, out, vtk_every, &mut progress);
+    let outcome = slosh::folders::run_in_folder(&case, out, vtk_every, until_steady, &mut progress);
     bar.finish_and_clear();
     let outcome = outcome?;
     if !outcome.removed.is_empty() {

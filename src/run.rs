@@ -188,6 +188,32 @@ pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, R
     run_settled(simulation, case, observer)
 }
 
+/// `run_case`, run further while its window drifts (`run_settled_until_steady`), up to `factor`
+/// times the case's periods in all (`slosh run --until-steady`). Returns the result and the
+/// transient periods it ended with.
+pub fn run_case_until_steady(
+    case: &Case,
+    factor: Real,
+    observer: &mut dyn Observer,
+) -> Result<(RunResult, Real), RunError> {
+    let mut simulation = Simulation::new(case);
+    let end = case.motion.periods * case.period();
+    settle(&mut simulation, end, observer)?;
+    run_settled_until_steady(simulation, case, factor * case.motion.periods, observer)
+}
+
+/// Refuses an until-steady factor outside [1, 100] (the most periods a run may take, as a
+/// multiple of `of_what`), naming it `name` as given.
+pub fn check_until_steady(factor: Real, name: &str, of_what: &str) -> Result<(), String> {
+    if factor.is_finite() && (1.0..=100.0).contains(&factor) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{name} must be a factor in [1, 100] on {of_what}, got {factor}"
+        ))
+    }
+}
+
 /// The time loop of the motion phase: every sample, and how many steps it took.
 #[derive(Debug, Clone, Default)]
 pub struct Motion {

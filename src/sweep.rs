@@ -128,10 +128,8 @@ impl Windows {
             ));
         }
         match self.until_steady {
-            Some(f) if !(f.is_finite() && (1.0..=100.0).contains(&f)) => Err(format!(
-                "{until_steady_name} must be a factor in [1, 100] on the policy's periods, got {f}"
-            )),
-            _ => Ok(()),
+            Some(f) => crate::run::check_until_steady(f, until_steady_name, "the policy's periods"),
+            None => Ok(()),
         }
     }
 }

@@ -147,6 +147,92 @@ fn run_writes_outputs_and_analyze_agrees() {
 }
 
 #[test]
+fn run_until_steady_runs_a_drifting_window_on_and_says_so() {
+    let dir = scratch("until-steady");
+    let mut replacements = SHORT_RUN.to_vec();
+    replacements.push(("breadth", "0.2"));
+    let case = case_file(&dir, &replacements);
+    let run = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            case.to_str().unwrap(),
+            "--omega",
+            "8.2",
+            "--periods",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        slosh_ok(&args);
+        std::fs::read_to_string(out.join("summary.toml")).unwrap()
+    };
+    // Near this tank's ω_1 = 8.2 rad/s the response is still building up over the case's two
+    // analysed periods (measured when the test was written: the later one 20% above).
+    let (plain_dir, steady_dir) = (dir.join("plain"), dir.join("steady"));
+    let plain = run(&plain_dir, &[]);
+    assert!(plain.contains("warning = "), "{plain}");
+    assert!(!plain.contains("until_steady") && !plain.contains("periods_added"));
+    let steady = run(&steady_dir, &["--until-steady", "3"]);
+    assert_eq!(summary_value(&steady, "until_steady"), 3.0);
+    // Run on a period at a time (half of the two analysed), at most to 3 × 3 periods; steady
+    // at its end unless the next period would pass the cap.
+    let added = summary_value(&steady, "periods_added");
+    assert!(
+        added >= 1.0 && added.fract() == 0.0 && 3.0 + added <= 9.0,
+        "{steady}"
+    );
+    assert!(
+        !steady.contains("warning = ") || 3.0 + added + 1.0 > 9.0,
+        "{steady}"
+    );
+    assert_eq!(summary_value(&steady, "analysis_periods"), 2.0);
+    // The case is written as given, and the run went on from where the plain one stopped: the
+    // same rows before its end, more after.
+    let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    assert_eq!(
+        read(&plain_dir, "case.toml"),
+        read(&steady_dir, "case.toml")
+    );
+    let end = 3.0 * 2.0 * std::f64::consts::PI / 8.2;
+    let before = |text: &str| -> Vec<String> {
+        text.lines()
+            .skip(1)
+            .filter(|row| row.split(',').next().unwrap().parse::<f64>().unwrap() < end - 1e-9)
+            .map(str::to_string)
+            .collect()
+    };
+    let (short, long) = (
+        read(&plain_dir, "timeseries.csv"),
+        read(&steady_dir, "timeseries.csv"),
+    );
+    assert_eq!(before(&short), before(&long));
+    assert!(long.lines().count() > short.lines().count());
+    // The same command on the written case repeats the run.
+    let again_dir = dir.join("again");
+    let written = steady_dir.join("case.toml");
+    let again_out = again_dir.to_str().unwrap();
+    slosh_ok(&[
+        "run",
+        written.to_str().unwrap(),
+        "--until-steady",
+        "3",
+        "--out",
+        again_out,
+    ]);
+    let again = read(&again_dir, "summary.toml");
+    let without_clock = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| !l.starts_with("wall_seconds"))
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(without_clock(&steady), without_clock(&again));
+    assert_eq!(long, read(&again_dir, "timeseries.csv"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn bad_case_is_refused_naming_the_field() {
     let dir = scratch("bad");
     let case = case_file(&dir, &[("depth", "0.5")]);
@@ -286,6 +372,8 @@ fn sweep_refuses_bad_frequency_lists() {
         (&["sweep", "--window-scale", "0"][..], "--window-scale"),
         (&["sweep", "--until-steady", "0.5"][..], "--until-steady"),
         (&["sweep", "--until-steady", "NaN"][..], "got NaN"),
+        (&["run", "--until-steady", "0.5"][..], "--until-steady"),
+        (&["run", "--until-steady", "inf"][..], "got inf"),
         (&["validate", "--refine", "0", "--list"][..], "--refine"),
         (&["validate", "--refine", "NaN", "--list"][..], "got NaN"),
         (
