@@ -309,9 +309,9 @@ pub fn run_in_folder(
                 summary.until_steady = Some(factor);
                 summary.periods_added = Some(added);
                 if let Some(warning) = &mut summary.warning {
-                    warning.push_str(&format!(
-                        "; it was run on to {} periods, as far as --until-steady {factor} allows",
-                        case.motion.periods + added
+                    warning.push_str(&crate::run::until_steady_cap_note(
+                        factor,
+                        case.motion.periods + added,
                     ));
                 }
             }

@@ -202,6 +202,12 @@ pub fn run_case_until_steady(
     run_settled_until_steady(simulation, case, factor * case.motion.periods, observer)
 }
 
+/// What an unsettled window's warning adds when `--until-steady factor` had run it on to
+/// `periods` periods in all: it stopped there because the next extension would pass the cap.
+pub fn until_steady_cap_note(factor: Real, periods: Real) -> String {
+    format!("; it was run on to {periods} periods, as far as --until-steady {factor} allows")
+}
+
 /// Refuses an until-steady factor outside [1, 100] (the most periods a run may take, as a
 /// multiple of `of_what`), naming it `name` as given.
 pub fn check_until_steady(factor: Real, name: &str, of_what: &str) -> Result<(), String> {

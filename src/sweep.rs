@@ -225,8 +225,9 @@ pub struct FrequencyResult {
 }
 
 impl FrequencyResult {
-    /// A warning when the response still drifts over its window (`analysis::unsteady_warning`);
-    /// None when steady, for one period analysed, or for a result stored before drift existed.
+    /// A warning when the response still drifts over its window (`analysis::unsteady_warning`),
+    /// saying so when `--until-steady` had run it on as far as it allows; None when steady, for
+    /// one period analysed, or for a result stored before drift existed.
     pub fn unsteady_warning(&self) -> Option<String> {
         match (
             self.amplitude_period_sd_nm,
@@ -234,7 +235,13 @@ impl FrequencyResult {
             self.phase_lag_drift_deg,
         ) {
             (Some(sd), Some(drift), Some(lag_drift)) => {
-                unsteady_warning(self.amplitude_nm, sd, drift, lag_drift)
+                let warning = unsteady_warning(self.amplitude_nm, sd, drift, lag_drift)?;
+                Some(match self.until_steady {
+                    Some(factor) => {
+                        warning + &crate::run::until_steady_cap_note(factor, self.window.periods())
+                    }
+                    None => warning,
+                })
             }
             _ => None,
         }

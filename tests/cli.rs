@@ -229,6 +229,28 @@ fn run_until_steady_runs_a_drifting_window_on_and_says_so() {
     };
     assert_eq!(without_clock(&steady), without_clock(&again));
     assert_eq!(long, read(&again_dir, "timeseries.csv"));
+    // At 16 rad/s the halves still differ after one more period (measured when the test was
+    // written), where a cap of 1.5 × 3 periods stops it: the warning stays and says so.
+    let capped_dir = dir.join("capped");
+    let capped_out = capped_dir.to_str().unwrap();
+    slosh_ok(&[
+        "run",
+        case.to_str().unwrap(),
+        "--omega",
+        "16",
+        "--periods",
+        "3",
+        "--until-steady",
+        "1.5",
+        "--out",
+        capped_out,
+    ]);
+    let capped = read(&capped_dir, "summary.toml");
+    assert_eq!(summary_value(&capped, "periods_added"), 1.0, "{capped}");
+    assert!(
+        capped.contains("run on to 4 periods, as far as --until-steady 1.5 allows"),
+        "{capped}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -500,6 +500,19 @@ fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
             continue;
         }
         extended += 1;
+        // A window that --until-steady had to leave unsettled says how far it ran it.
+        let left_unsettled = slosh::sweep::FrequencyResult {
+            until_steady: Some(3.0),
+            ..p.clone()
+        };
+        assert_eq!(
+            left_unsettled.unsteady_warning().unwrap(),
+            p.unsteady_warning().unwrap()
+                + &format!(
+                    "; it was run on to {} periods, as far as --until-steady 3 allows",
+                    p.window.periods()
+                )
+        );
         // Run on by half windows (rounded up) until steady or the next step would pass 3×.
         let step = (p.window.analysed_periods / 2.0).ceil();
         let added = s.window.transient_periods - p.window.transient_periods;
