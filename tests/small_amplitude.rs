@@ -132,6 +132,12 @@ fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_
 }
 
 #[test]
+#[ignore = "slow (about 100 min per angle on one core at dp = 1.4 mm); passes (measured 2026-12-25 by examples/quasi_static_variants, the same check): 0.9991 of the quasi-static moment at 6° (lag 0.15°) and 0.9810 at 0.5° (lag 1.97°), within the 1% and 2%; at 2.0 mm 0.9953 and 0.974"]
+fn at_a_tenth_of_omega_1_the_recommended_model_gives_the_quasi_static_moment_at_1_4_mm() {
+    check_quasi_static_of(&common::recommended_model(0.0014));
+}
+
+#[test]
 #[ignore = "slow (223 s on 2 cores of an idle machine, 2026-12-24; earlier ~35 min beside other jobs); run as a test 2026-12-24 and passes: 0.9620, 0.9814 and 0.9830 of linear theory, lags 4.34°, −1.54° and 0.23°, at 0.8, 1.4 and 2.0 rad/s, as `slosh sweep` gave in these windows (docs/fidelity.md)"]
 fn at_half_a_degree_below_resonance_the_recommended_model_follows_linear_theory() {
     // The 5% and 5° below 0.8 ω_1, for the model docs/fidelity.md recommends for small
