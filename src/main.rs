@@ -657,9 +657,7 @@ fn run(
         slosh::run::check_until_steady(factor, "--until-steady", "the case's periods")
             .map_err(anyhow::Error::msg)?;
     }
-    // The resources of the longest run --until-steady may take.
-    let mut longest = case.clone();
-    longest.motion.periods *= until_steady.unwrap_or(1.0);
+    let longest = slosh::run::longest_run(&case, until_steady);
     slosh::resources::check(&longest, 1, allow_large, "this run")?;
     let bar = ProgressBar::new(1000);
     bar.set_style(

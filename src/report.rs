@@ -292,9 +292,10 @@ impl Figure for Chart<'_> {
             }
         }
         // Rings around the points whose window had not settled, in red, one legend entry.
-        let ringed: Vec<(Real, Real)> = match self.markers {
-            true => self.sph.iter().flat_map(|s| s.unsteady.clone()).collect(),
-            false => Vec::new(),
+        let ringed: Vec<(Real, Real)> = if self.markers {
+            self.sph.iter().flat_map(|s| s.unsteady.clone()).collect()
+        } else {
+            Vec::new()
         };
         if !ringed.is_empty() {
             let ring = RED.stroke_width(2);

@@ -182,10 +182,26 @@ pub fn settle(
 /// Runs a validated case end to end: settling, `case.motion.periods` periods of roll, and the
 /// first-harmonic analysis over the whole periods after `case.motion.transient_periods`.
 pub fn run_case(case: &Case, observer: &mut dyn Observer) -> Result<RunResult, RunError> {
+    run_settled(settled(case, observer)?, case, observer)
+}
+
+/// A new simulation of `case`, settled (the progress reported against the case's own end).
+fn settled(case: &Case, observer: &mut dyn Observer) -> Result<Simulation, RunError> {
     let mut simulation = Simulation::new(case);
-    let end = case.motion.periods * case.period();
-    settle(&mut simulation, end, observer)?;
-    run_settled(simulation, case, observer)
+    settle(
+        &mut simulation,
+        case.motion.periods * case.period(),
+        observer,
+    )?;
+    Ok(simulation)
+}
+
+/// `case` as long as the longest run `until_steady` may make of it (its periods times the
+/// factor): what the memory check must allow for.
+pub fn longest_run(case: &Case, until_steady: Option<Real>) -> Case {
+    let mut longest = case.clone();
+    longest.motion.periods *= until_steady.unwrap_or(1.0);
+    longest
 }
 
 /// `run_case`, run further while its window drifts (`run_settled_until_steady`), up to `factor`
@@ -196,9 +212,7 @@ pub fn run_case_until_steady(
     factor: Real,
     observer: &mut dyn Observer,
 ) -> Result<(RunResult, Real), RunError> {
-    let mut simulation = Simulation::new(case);
-    let end = case.motion.periods * case.period();
-    settle(&mut simulation, end, observer)?;
+    let simulation = settled(case, observer)?;
     run_settled_until_steady(simulation, case, factor * case.motion.periods, observer)
 }
 

@@ -774,11 +774,11 @@ pub fn plan(
     let omegas = unique_omegas(asked);
     let concurrent = concurrent.clamp(1, omegas.len().max(1));
     for &omega in &omegas {
-        let mut frequency_case = validated_frequency_case(case, omega, windows.scale)?;
+        let frequency_case = validated_frequency_case(case, omega, windows.scale)?;
         // The memory of the longest run it may become.
-        frequency_case.motion.periods *= windows.until_steady.unwrap_or(1.0);
+        let longest = crate::run::longest_run(&frequency_case, windows.until_steady);
         crate::resources::check(
-            &frequency_case,
+            &longest,
             concurrent,
             allow_large,
             &format!("the sweep at ω = {omega} rad/s"),

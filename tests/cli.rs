@@ -152,28 +152,27 @@ fn run_until_steady_runs_a_drifting_window_on_and_says_so() {
     let mut replacements = SHORT_RUN.to_vec();
     replacements.push(("breadth", "0.2"));
     let case = case_file(&dir, &replacements);
-    let run = |out: &Path, extra: &[&str]| {
-        let mut args = vec![
-            "run",
-            case.to_str().unwrap(),
-            "--omega",
-            "8.2",
-            "--periods",
-            "3",
-            "--out",
-            out.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        slosh_ok(&args);
-        std::fs::read_to_string(out.join("summary.toml")).unwrap()
+    // `slosh run CASE ARGS --out DIR/NAME`: that folder and its summary.
+    let run = |case: &Path, name: &str, args: &[&str]| {
+        let out = dir.join(name);
+        let mut all = vec!["run", case.to_str().unwrap()];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        slosh_ok(&all);
+        let summary = std::fs::read_to_string(out.join("summary.toml")).unwrap();
+        (out, summary)
     };
+    let near_resonance = ["--omega", "8.2", "--periods", "3"];
     // Near this tank's ω_1 = 8.2 rad/s the response is still building up over the case's two
     // analysed periods (measured when the test was written: the later one 20% above).
-    let (plain_dir, steady_dir) = (dir.join("plain"), dir.join("steady"));
-    let plain = run(&plain_dir, &[]);
+    let (plain_dir, plain) = run(&case, "plain", &near_resonance);
     assert!(plain.contains("warning = "), "{plain}");
     assert!(!plain.contains("until_steady") && !plain.contains("periods_added"));
-    let steady = run(&steady_dir, &["--until-steady", "3"]);
+    let (steady_dir, steady) = run(
+        &case,
+        "steady",
+        &[&near_resonance[..], &["--until-steady", "3"]].concat(),
+    );
     assert_eq!(summary_value(&steady, "until_steady"), 3.0);
     // Run on a period at a time (half of the two analysed), at most to 3 × 3 periods; steady
     // at its end unless the next period would pass the cap.
@@ -195,32 +194,21 @@ fn run_until_steady_runs_a_drifting_window_on_and_says_so() {
         read(&steady_dir, "case.toml")
     );
     let end = 3.0 * 2.0 * std::f64::consts::PI / 8.2;
-    let before = |text: &str| -> Vec<String> {
-        text.lines()
-            .skip(1)
-            .filter(|row| row.split(',').next().unwrap().parse::<f64>().unwrap() < end - 1e-9)
-            .map(str::to_string)
-            .collect()
-    };
     let (short, long) = (
         read(&plain_dir, "timeseries.csv"),
         read(&steady_dir, "timeseries.csv"),
     );
-    assert_eq!(before(&short), before(&long));
+    assert_eq!(
+        common::series_rows_before(&short, end),
+        common::series_rows_before(&long, end)
+    );
     assert!(long.lines().count() > short.lines().count());
     // The same command on the written case repeats the run.
-    let again_dir = dir.join("again");
-    let written = steady_dir.join("case.toml");
-    let again_out = again_dir.to_str().unwrap();
-    slosh_ok(&[
-        "run",
-        written.to_str().unwrap(),
-        "--until-steady",
-        "3",
-        "--out",
-        again_out,
-    ]);
-    let again = read(&again_dir, "summary.toml");
+    let (again_dir, again) = run(
+        &steady_dir.join("case.toml"),
+        "again",
+        &["--until-steady", "3"],
+    );
     let without_clock = |text: &str| -> Vec<String> {
         text.lines()
             .filter(|l| !l.starts_with("wall_seconds"))
@@ -231,21 +219,11 @@ fn run_until_steady_runs_a_drifting_window_on_and_says_so() {
     assert_eq!(long, read(&again_dir, "timeseries.csv"));
     // At 16 rad/s the halves still differ after one more period (measured when the test was
     // written), where a cap of 1.5 × 3 periods stops it: the warning stays and says so.
-    let capped_dir = dir.join("capped");
-    let capped_out = capped_dir.to_str().unwrap();
-    slosh_ok(&[
-        "run",
-        case.to_str().unwrap(),
-        "--omega",
-        "16",
-        "--periods",
-        "3",
-        "--until-steady",
-        "1.5",
-        "--out",
-        capped_out,
-    ]);
-    let capped = read(&capped_dir, "summary.toml");
+    let (_, capped) = run(
+        &case,
+        "capped",
+        &["--omega", "16", "--periods", "3", "--until-steady", "1.5"],
+    );
     assert_eq!(summary_value(&capped, "periods_added"), 1.0, "{capped}");
     assert!(
         capped.contains("run on to 4 periods, as far as --until-steady 1.5 allows"),

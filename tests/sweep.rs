@@ -534,14 +534,12 @@ fn until_steady_runs_an_unsteady_frequency_on_from_where_the_policy_stopped() {
             |folder: &SweepFolder| std::fs::read_to_string(folder.series_path(p.omega)).unwrap();
         let (before, after) = (series(&policy_folder), series(&steady_folder));
         let end = p.window.periods() * 2.0 * std::f64::consts::PI / p.omega;
-        let rows_before = |text: &str| -> Vec<String> {
-            text.lines()
-                .skip(1)
-                .filter(|row| row.split(',').next().unwrap().parse::<Real>().unwrap() < end - 1e-9)
-                .map(str::to_string)
-                .collect()
-        };
-        assert_eq!(rows_before(&before), rows_before(&after), "ω = {}", p.omega);
+        assert_eq!(
+            common::series_rows_before(&before, end),
+            common::series_rows_before(&after, end),
+            "ω = {}",
+            p.omega
+        );
         assert!(after.lines().count() > before.lines().count());
     }
     assert!(

@@ -223,3 +223,12 @@ pub fn svg_elements<'a>(svg: &'a str, name: &str) -> Vec<&'a str> {
         .map(|element| &element[..element.find('>').unwrap_or(element.len())])
         .collect()
 }
+
+/// The data rows of a time-series CSV (`t_s` first) sampled before t = `end` (s).
+pub fn series_rows_before(text: &str, end: Real) -> Vec<String> {
+    text.lines()
+        .skip(1)
+        .filter(|row| row.split(',').next().unwrap().parse::<Real>().unwrap() < end - 1e-9)
+        .map(str::to_string)
+        .collect()
+}
