@@ -1,6 +1,7 @@
-//! The pair cache: the fluid Verlet list, the kernel gradient of every listed pair, the pairs
-//! within 2h packed per particle, and the rates computed from them, with a typed state that
-//! says which of these belong to the current positions.
+//! The pair cache: the fluid Verlet list (each pair once, `passes`), the kernel gradient of
+//! every listed pair, the pairs within 2h packed per particle with their transpose, the pair
+//! terms and the rates gathered from them, with a typed state that says which of these belong
+//! to the current positions.
 
 pub mod passes;
 
@@ -16,7 +17,8 @@ use crate::sph::SERIAL_LOOP;
 use crate::walls::{FluidSide, WallModel};
 use crate::Real;
 use passes::{
-    cached_density_rate, fluid_shift_sums, for_blocks, pair_geometry, particle_forces, BLOCK,
+    continuity_pairs, fluid_shift_sums, for_blocks, gathered, momentum_pairs, pair_geometry,
+    particle_forces, Incoming, BLOCK,
 };
 use rayon::prelude::*;
 
@@ -48,7 +50,8 @@ pub enum ViscosityVelocities<'a> {
 pub struct PairCache {
     /// The fluid particles binned in cells 2h plus the skin wide.
     cells: CellList,
-    /// Fluid neighbours within 2h plus the skin at the last rebuild.
+    /// Fluid neighbours within 2h plus the skin at the last rebuild, each pair once, in the
+    /// list of its lower index.
     list: NeighborList,
     /// Verlet skin (m).
     skin: Real,
@@ -62,7 +65,13 @@ pub struct PairCache {
     /// The neighbours within 2h, packed at the front of each particle's list slots (aligned
     /// with `kernel_gradients`, `ParticleRates::pairs_in_range` of them): the passes after the
     /// geometry pass skip the skin's pairs, whose kernel gradient is zero.
-    pairs_in_range: Vec<u32>,
+    packed: Vec<u32>,
+    /// The packed pairs seen from their higher particle.
+    incoming: Incoming,
+    /// The higher particles' parts of the pairs of the last pass, aligned with `packed`
+    /// (`passes`): of the continuity rate after a geometry or continuity pass (the first), of
+    /// the acceleration, x and y, after a force pass.
+    for_higher: [Vec<Real>; 2],
     rates: Vec<ParticleRates>,
     rates_scratch: Vec<ParticleRates>,
     /// P/ρ² of each particle, the pressure term of eq. (5), computed once per force pass.
@@ -91,7 +100,9 @@ impl PairCache {
             built_at: None,
             rebuilds: 0,
             kernel_gradients: Vec::new(),
-            pairs_in_range: Vec::new(),
+            packed: Vec::new(),
+            incoming: Incoming::default(),
+            for_higher: [Vec::new(), Vec::new()],
             rates: vec![ParticleRates::default(); particles],
             rates_scratch: Vec::with_capacity(particles),
             pressure_term: vec![0.0; particles],
@@ -138,7 +149,7 @@ impl PairCache {
     /// Fluid-list rebuilds so far and the fluid pairs in the current list (each pair counted
     /// from both sides).
     pub fn statistics(&self) -> (u64, usize) {
-        (self.rebuilds, self.list.pair_count())
+        (self.rebuilds, 2 * self.list.pair_count())
     }
 
     /// Calls `visit(k)` for every fluid particle k that may lie within 2h of the earth point
@@ -191,7 +202,7 @@ impl PairCache {
             x,
             y,
             self.cells.cell_size(),
-            Queries::SamePoints,
+            Queries::HigherIndices,
         );
         walls.rebuild_pairs(fluid);
         self.built_at
@@ -245,29 +256,45 @@ impl PairCache {
     ) {
         let pairs = self.list.pair_count();
         self.kernel_gradients.resize(pairs, 0.0);
-        self.pairs_in_range.resize(pairs, 0);
+        self.packed.resize(pairs, 0);
+        let for_higher = &mut self.for_higher[0];
+        for_higher.resize(pairs, 0.0);
         let neighbors = &self.list;
         let kernel = &physics.gradients;
         for_blocks(
             neighbors.offsets(),
             0,
-            &mut self.kernel_gradients,
-            &mut self.pairs_in_range,
+            (
+                (&mut self.kernel_gradients[..], &mut self.packed[..]),
+                &mut for_higher[..],
+            ),
             &mut self.rates,
-            &|i, gradients, in_range, rates| {
-                (rates.density_rate, rates.pairs_in_range) = pair_geometry(
-                    i,
-                    kernel,
-                    fluid,
-                    neighbors.of(i),
-                    gradients,
-                    in_range,
-                    diffusion,
-                );
-                walls.add_density_rate(i, fluid, &mut rates.density_rate);
+            &|i, slots, rates| {
+                (rates.density_rate, rates.pairs_in_range) =
+                    pair_geometry(i, kernel, fluid, neighbors.of(i), slots, diffusion);
             },
         );
+        self.incoming.build(
+            neighbors.offsets(),
+            self.rates.iter().map(|r| r.pairs_in_range),
+            &self.packed,
+        );
+        self.gather_density_rates(fluid, walls);
         self.state = CacheState::Gradients;
+    }
+
+    /// Adds to every particle's continuity rate (its own pairs' part) what its lower
+    /// neighbours left for it, and the walls' part.
+    fn gather_density_rates<W: WallModel>(&mut self, fluid: &FluidParticles, walls: &W) {
+        let (incoming, for_higher) = (&self.incoming, &self.for_higher[0]);
+        self.rates
+            .par_iter_mut()
+            .with_min_len(BLOCK)
+            .enumerate()
+            .for_each(|(i, out)| {
+                out.density_rate = gathered(out.density_rate, incoming.of(i).0, for_higher);
+                walls.add_density_rate(i, fluid, &mut out.density_rate);
+            });
     }
 
     /// Continuity rates (eq. 4, with the physics' density diffusion) with the current
@@ -298,24 +325,25 @@ impl PairCache {
         walls: &W,
         diffusion: &D,
     ) {
-        let gradients = &self.kernel_gradients;
-        let in_range = &self.pairs_in_range;
+        let (gradients, packed) = (&self.kernel_gradients, &self.packed);
         let offsets = self.list.offsets();
-        self.rates
-            .par_iter_mut()
-            .with_min_len(BLOCK)
-            .enumerate()
-            .for_each(|(i, out)| {
-                let pairs = offsets[i]..offsets[i] + out.pairs_in_range;
-                out.density_rate = cached_density_rate(
+        for_blocks(
+            offsets,
+            0,
+            &mut self.for_higher[0][..],
+            &mut self.rates,
+            &|i, for_higher, rates| {
+                let own = offsets[i]..offsets[i] + rates.pairs_in_range;
+                rates.density_rate = continuity_pairs(
                     i,
                     fluid,
-                    &in_range[pairs.clone()],
-                    &gradients[pairs],
+                    (&packed[own.clone()], &gradients[own]),
+                    &mut for_higher[..rates.pairs_in_range],
                     diffusion,
                 );
-                walls.add_density_rate(i, fluid, &mut out.density_rate);
-            });
+            },
+        );
+        self.gather_density_rates(fluid, walls);
     }
 
     /// Shifts the particles by `shifting` (Lind et al. 2012, `sph::shifting`): the shift of every
@@ -333,19 +361,23 @@ impl PairCache {
             self.geometry_pass(fluid, physics, walls);
         }
         self.shifts.resize(fluid.len(), Shift::default());
-        let gradients = &self.kernel_gradients;
-        let in_range = &self.pairs_in_range;
+        let (gradients, packed) = (&self.kernel_gradients, &self.packed);
+        let (rates, incoming) = (&self.rates, &self.incoming);
         let offsets = self.list.offsets();
-        let rates = &self.rates;
         let particles = &*fluid;
         self.shifts
             .par_iter_mut()
             .with_min_len(BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
-                let pairs = offsets[i]..offsets[i] + rates[i].pairs_in_range;
-                let mut sums =
-                    fluid_shift_sums(i, particles, &in_range[pairs.clone()], &gradients[pairs]);
+                let own = offsets[i]..offsets[i] + rates[i].pairs_in_range;
+                let mut sums = fluid_shift_sums(
+                    i,
+                    particles,
+                    (&packed[own.clone()], &gradients[own]),
+                    incoming.of(i),
+                    gradients,
+                );
                 walls.add_shift_sums(i, particles, &mut sums);
                 *out = shifting.shift(&sums);
             });
@@ -399,20 +431,39 @@ impl PairCache {
         };
         walls.prepare_forces(&side);
         let walls = &*walls;
-        let gradients = &self.kernel_gradients;
-        let in_range = &self.pairs_in_range;
+        let (gradients, packed) = (&self.kernel_gradients, &self.packed);
         let offsets = self.list.offsets();
+        let [for_higher_x, for_higher_y] = &mut self.for_higher;
+        for_higher_y.resize(for_higher_x.len(), 0.0);
+        for_blocks(
+            offsets,
+            0,
+            (&mut for_higher_x[..], &mut for_higher_y[..]),
+            &mut self.rates,
+            &|i, (x, y), rates| {
+                let count = rates.pairs_in_range;
+                let own = offsets[i]..offsets[i] + count;
+                (rates.ax, rates.ay) = momentum_pairs(
+                    i,
+                    &side,
+                    (&packed[own.clone()], &gradients[own]),
+                    (&mut x[..count], &mut y[..count]),
+                );
+            },
+        );
+        let incoming = &self.incoming;
+        let [for_higher_x, for_higher_y] = &self.for_higher;
         self.rates
             .par_iter_mut()
             .with_min_len(BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
-                let pairs = offsets[i]..offsets[i] + out.pairs_in_range;
                 particle_forces(
                     i,
                     &side,
-                    &in_range[pairs.clone()],
-                    &gradients[pairs],
+                    (out.ax, out.ay),
+                    incoming.of(i).0,
+                    (for_higher_x, for_higher_y),
                     walls,
                     out,
                 )

@@ -1,12 +1,18 @@
-//! The loops over the cached pairs: kernel gradients with the continuity rates (eq. 4, with the
-//! δ-SPH density diffusion when the case asks for it), the continuity rates again from stored
-//! gradients, and the momentum equation (eqs. 5-7) with the
-//! walls' part (the wall model's `add_forces`). Each particle writes only its own result, so
-//! threads need no locks and sums keep their order whatever the thread count.
+//! The loops over the cached pairs. Each fluid pair is listed once, in the slots of its lower
+//! index i (`Queries::HigherIndices`), and its terms are computed once, in i's slots: the
+//! kernel gradient (packed with the pairs within 2h), the continuity pair terms of eq. (4)
+//! with the δ-SPH density diffusion when the case asks for it, and the momentum pair terms of
+//! eqs. (5)-(7). Each particle then gathers its sums from its own slots and from the slots of
+//! its lower neighbours that hold it (`Incoming`), and adds the walls' part (the wall model's
+//! `add_density_rate`, `add_forces`). Every pair term is symmetric or antisymmetric in its two
+//! particles, so one evaluation serves both (Monaghan 1992, "Smoothed particle hydrodynamics",
+//! Annu. Rev. Astron. Astrophys. 30, §3: the symmetric forms conserve momentum pair by pair).
+//! Each pass writes only its own particles' slots or results, so threads need no locks, and
+//! the sums keep their order whatever the thread count.
 
 use crate::sph::diffusion::DiffusionTerm;
 use crate::sph::kernel::GradientTable;
-use crate::sph::particles::FluidParticles;
+use crate::sph::particles::{Columns, FluidParticles};
 use crate::sph::rates::ParticleRates;
 use crate::sph::shifting::ShiftSums;
 use crate::walls::{FluidSide, WallModel};
@@ -15,129 +21,251 @@ use crate::{Real, GRAVITY};
 /// Particles per parallel work item: large enough to amortise the scheduling.
 pub const BLOCK: usize = 256;
 
-/// Runs `work(i, gradient slots of i, in-range slots of i, rates of i)` for every particle of the
-/// block starting at `first`, splitting the pair arrays along the list offsets so that threads
-/// write disjoint parts without locks or allocation.
-pub fn for_blocks<F>(
-    offsets: &[usize],
-    first: usize,
-    gradients: &mut [Real],
-    in_range: &mut [u32],
-    rates: &mut [ParticleRates],
-    work: &F,
-) where
-    F: Fn(usize, &mut [Real], &mut [u32], &mut ParticleRates) + Sync,
+/// Per-slot arrays that a pass writes, split along the particles' slot ranges so that threads
+/// write disjoint parts: a mutable slice, or a pair of them.
+pub trait Slots: Send + Sized {
+    /// The first `at` slots and the rest.
+    fn split_slots(self, at: usize) -> (Self, Self);
+}
+
+impl<T: Send> Slots for &mut [T] {
+    fn split_slots(self, at: usize) -> (Self, Self) {
+        self.split_at_mut(at)
+    }
+}
+
+impl<A: Slots, B: Slots> Slots for (A, B) {
+    fn split_slots(self, at: usize) -> (Self, Self) {
+        let (a_low, a_high) = self.0.split_slots(at);
+        let (b_low, b_high) = self.1.split_slots(at);
+        ((a_low, b_low), (a_high, b_high))
+    }
+}
+
+/// Runs `work(i, slots of i, per-particle value of i)` for every particle of the block starting
+/// at `first` (`particles` holds one value per particle of the block, `slots` their slots as
+/// `offsets` places them), splitting both in halves down to `BLOCK` particles, in parallel,
+/// without locks or allocation.
+pub fn for_blocks<S, P, F>(offsets: &[usize], first: usize, slots: S, particles: &mut [P], work: &F)
+where
+    S: Slots,
+    P: Send,
+    F: Fn(usize, S, &mut P) + Sync,
 {
-    let count = rates.len();
+    let count = particles.len();
     if count <= BLOCK {
-        let base = offsets[first];
-        for (k, rate) in rates.iter_mut().enumerate() {
+        let mut rest = slots;
+        for (k, particle) in particles.iter_mut().enumerate() {
             let i = first + k;
-            let slots = offsets[i] - base..offsets[i + 1] - base;
-            work(i, &mut gradients[slots.clone()], &mut in_range[slots], rate);
+            let (own, after) = rest.split_slots(offsets[i + 1] - offsets[i]);
+            work(i, own, particle);
+            rest = after;
         }
         return;
     }
     let middle = count / 2;
     let split = offsets[first + middle] - offsets[first];
-    let (rates_low, rates_high) = rates.split_at_mut(middle);
-    let (low, high) = gradients.split_at_mut(split);
-    let (in_range_low, in_range_high) = in_range.split_at_mut(split);
+    let (particles_low, particles_high) = particles.split_at_mut(middle);
+    let (low, high) = slots.split_slots(split);
     rayon::join(
-        || for_blocks(offsets, first, low, in_range_low, rates_low, work),
-        || {
-            for_blocks(
-                offsets,
-                first + middle,
-                high,
-                in_range_high,
-                rates_high,
-                work,
-            )
-        },
+        || for_blocks(offsets, first, low, particles_low, work),
+        || for_blocks(offsets, first + middle, high, particles_high, work),
     );
 }
 
-/// Packs the neighbours of particle i within 2h, with (dW/dr)/r of each, at the front of its
-/// slots, and returns its continuity rate (eq. 4) with the current velocities, plus the
-/// density diffusion `diffusion` (δ-SPH; `NoDiffusion` adds nothing), and their number.
+/// For every particle, where its pairs with lower neighbours are: the slots (in the lower
+/// neighbour's part of the pair arrays) and the neighbours, in increasing neighbour order.
+/// The transpose of the packed pairs within 2h, rebuilt after every geometry pass.
+#[derive(Debug, Clone, Default)]
+pub struct Incoming {
+    offsets: Vec<usize>,
+    slots: Vec<usize>,
+    partners: Vec<u32>,
+    /// Scratch: the next free entry of each particle.
+    cursor: Vec<usize>,
+}
+
+impl Incoming {
+    /// Rebuilds it for `offsets.len() − 1` particles whose packed in-range higher neighbours are
+    /// `packed[offsets[i]..offsets[i] + counts[i]]`.
+    pub fn build(
+        &mut self,
+        offsets: &[usize],
+        counts: impl Iterator<Item = usize> + Clone,
+        packed: &[u32],
+    ) {
+        let n = offsets.len() - 1;
+        self.offsets.clear();
+        self.offsets.resize(n + 1, 0);
+        for (i, count) in counts.clone().enumerate() {
+            for &j in &packed[offsets[i]..offsets[i] + count] {
+                self.offsets[j as usize + 1] += 1;
+            }
+        }
+        for k in 0..n {
+            self.offsets[k + 1] += self.offsets[k];
+        }
+        let total = self.offsets[n];
+        self.slots.resize(total, 0);
+        self.partners.resize(total, 0);
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.offsets[..n]);
+        for (i, count) in counts.enumerate() {
+            for (slot, &j) in (offsets[i]..).zip(&packed[offsets[i]..offsets[i] + count]) {
+                let entry = &mut self.cursor[j as usize];
+                self.slots[*entry] = slot;
+                self.partners[*entry] = i as u32;
+                *entry += 1;
+            }
+        }
+    }
+
+    /// The slots and lower neighbours of particle j's pairs held by those neighbours.
+    #[inline]
+    pub fn of(&self, j: usize) -> (&[usize], &[u32]) {
+        let range = self.offsets[j]..self.offsets[j + 1];
+        (&self.slots[range.clone()], &self.partners[range])
+    }
+}
+
+/// The continuity pair (i, j) at x_i − x_j = (dx, dy) with (dW/dr)/r = `grad`: its part of
+/// i's rate, m_j (v_i − v_j)·r_ij (dW/dr)/r (eq. 4) plus the density diffusion's
+/// (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r weighted by j, and its part of j's rate, the same velocity
+/// term with m_i and the opposite diffusion term weighted by i.
+#[inline(always)]
+fn continuity_pair<D: DiffusionTerm>(
+    fluid: &Columns<'_>,
+    particle_i: &ContinuityPoint,
+    j: usize,
+    (dx, dy): (Real, Real),
+    grad: Real,
+    diffusion: &D,
+) -> (Real, Real) {
+    let v_dot_r = (particle_i.vx - fluid.vx[j]) * dx + (particle_i.vy - fluid.vy[j]) * dy;
+    let velocity_term = v_dot_r * grad;
+    let term = diffusion.pair(fluid.density, particle_i.density, j, dy, grad);
+    (
+        diffusion.combine(fluid.mass[j] * velocity_term, term, diffusion.weight(j)),
+        diffusion.combine(particle_i.mass * velocity_term, -term, particle_i.weight),
+    )
+}
+
+/// What the continuity pairs need of their lower particle i.
+#[derive(Debug, Clone, Copy)]
+struct ContinuityPoint {
+    vx: Real,
+    vy: Real,
+    /// ρ_i as the diffusion takes it.
+    density: Real,
+    mass: Real,
+    /// The diffusion's weight of i.
+    weight: Real,
+}
+
+impl ContinuityPoint {
+    #[inline(always)]
+    fn new<D: DiffusionTerm>(fluid: &Columns<'_>, i: usize, diffusion: &D) -> Self {
+        Self {
+            vx: fluid.vx[i],
+            vy: fluid.vy[i],
+            density: diffusion.particle_density(fluid.density, i),
+            mass: fluid.mass[i],
+            weight: diffusion.weight(i),
+        }
+    }
+}
+
+/// The three per-slot arrays of the geometry pass: ((kernel gradients, packed neighbours),
+/// the continuity pair terms of the higher particles).
+pub type PairSlots<'a> = ((&'a mut [Real], &'a mut [u32]), &'a mut [Real]);
+
+/// Particle i's higher neighbours within 2h packed at the front of its slots with their
+/// (dW/dr)/r and their parts of the continuity pairs (`continuity_pair`) at the current
+/// positions and velocities; returns i's part (the sum over these pairs) and how many there are.
 #[inline]
 pub fn pair_geometry<D: DiffusionTerm>(
     i: usize,
     kernel: &GradientTable,
     fluid: &FluidParticles,
     neighbors: &[u32],
-    gradients: &mut [Real],
-    in_range: &mut [u32],
+    ((gradients, packed), for_higher): PairSlots<'_>,
     diffusion: &D,
 ) -> (Real, usize) {
     let c = fluid.columns();
     let (xi, yi) = (c.x[i], c.y[i]);
-    let (vxi, vyi) = (c.vx[i], c.vy[i]);
-    let density_i = diffusion.particle_density(c.density, i);
-    let mut density_rate = 0.0;
-    let mut diffusion_sum = 0.0;
+    let particle_i = ContinuityPoint::new(&c, i, diffusion);
+    let mut own = 0.0;
     let mut count = 0;
     for &j in neighbors {
         let index = j as usize;
         let dx = xi - c.x[index];
         let dy = yi - c.y[index];
-        // No range test: the kernel derivative is zero beyond 2h, so the skin's pairs add exact
-        // zeros here, and the branch-free packing below drops them (the test is unpredictable).
+        // No range test: the kernel derivative is zero beyond 2h, so the skin's pairs give
+        // exact zeros, and the branch-free packing below drops them (the test is unpredictable).
         let grad = kernel.at(dx * dx + dy * dy);
-        let v_dot_r = (vxi - c.vx[index]) * dx + (vyi - c.vy[index]) * dy;
-        density_rate += c.mass[index] * v_dot_r * grad;
-        diffusion_sum += diffusion.pair(c.density, density_i, index, dy, grad);
+        let (for_i, for_j) = continuity_pair(&c, &particle_i, index, (dx, dy), grad, diffusion);
+        own += for_i;
         gradients[count] = grad;
-        in_range[count] = j;
+        packed[count] = j;
+        for_higher[count] = for_j;
         count += (grad != 0.0) as usize;
     }
-    diffusion.add(diffusion_sum, &mut density_rate);
-    (density_rate, count)
+    (own, count)
 }
 
-/// Continuity rate of particle i (eq. 4) with the current velocities and its pairs' stored
-/// kernel gradients (positions unchanged since they were computed), plus the density
-/// diffusion `diffusion` (δ-SPH; `NoDiffusion` adds nothing).
+/// The continuity pairs (`continuity_pair`) of particle i's packed pairs `packed` with their
+/// stored kernel gradients (positions unchanged since) at the current velocities and
+/// densities: the higher particles' parts into `for_higher`, i's part returned.
 #[inline]
-pub fn cached_density_rate<D: DiffusionTerm>(
+pub fn continuity_pairs<D: DiffusionTerm>(
     i: usize,
     fluid: &FluidParticles,
-    neighbors: &[u32],
-    gradients: &[Real],
+    (packed, gradients): (&[u32], &[Real]),
+    for_higher: &mut [Real],
     diffusion: &D,
 ) -> Real {
     let c = fluid.columns();
     let (xi, yi) = (c.x[i], c.y[i]);
-    let (vxi, vyi) = (c.vx[i], c.vy[i]);
-    let density_i = diffusion.particle_density(c.density, i);
-    let mut density_rate = 0.0;
-    let mut diffusion_sum = 0.0;
-    for (&grad, &j) in gradients.iter().zip(neighbors) {
+    let particle_i = ContinuityPoint::new(&c, i, diffusion);
+    let mut own = 0.0;
+    for ((&grad, &j), out) in gradients.iter().zip(packed).zip(for_higher) {
         let j = j as usize;
-        let dy = yi - c.y[j];
-        let v_dot_r = (vxi - c.vx[j]) * (xi - c.x[j]) + (vyi - c.vy[j]) * dy;
-        density_rate += c.mass[j] * v_dot_r * grad;
-        diffusion_sum += diffusion.pair(c.density, density_i, j, dy, grad);
+        let (for_i, for_j) = continuity_pair(
+            &c,
+            &particle_i,
+            j,
+            (xi - c.x[j], yi - c.y[j]),
+            grad,
+            diffusion,
+        );
+        own += for_i;
+        *out = for_j;
     }
-    diffusion.add(diffusion_sum, &mut density_rate);
-    density_rate
+    own
 }
 
-/// The particle-shift sums of particle i (∇C, ∇·r, ∇ρ; `sph::shifting`) over its in-range
-/// fluid pairs `neighbors` with their stored kernel `gradients` (positions unchanged since),
-/// each neighbour j of volume m_j/ρ_j.
+/// `own` plus the parts that particle's lower neighbours left for it: `terms` at its
+/// incoming `slots`.
+#[inline]
+pub fn gathered(own: Real, slots: &[usize], terms: &[Real]) -> Real {
+    slots.iter().fold(own, |sum, &slot| sum + terms[slot])
+}
+
+/// The particle-shift sums of particle i (∇C, ∇·r, ∇ρ; `sph::shifting`) over its fluid pairs
+/// within 2h: its own packed pairs `packed` with their stored `gradients`, and those its
+/// lower neighbours hold (`incoming`, their gradients at those slots of `all_gradients`), each
+/// neighbour j of volume m_j/ρ_j.
 #[inline]
 pub fn fluid_shift_sums(
     i: usize,
     fluid: &FluidParticles,
-    neighbors: &[u32],
-    gradients: &[Real],
+    (packed, gradients): (&[u32], &[Real]),
+    (incoming_slots, incoming_partners): (&[usize], &[u32]),
+    all_gradients: &[Real],
 ) -> ShiftSums {
     let (xi, yi, density_i) = (fluid.x[i], fluid.y[i], fluid.density[i]);
     let mut sums = ShiftSums::default();
-    for (&grad, &j) in gradients.iter().zip(neighbors) {
-        let j = j as usize;
+    let mut add = |j: usize, grad: Real| {
         let density_j = fluid.density[j];
         sums.add(
             fluid.mass[j] / density_j,
@@ -146,23 +274,27 @@ pub fn fluid_shift_sums(
             yi - fluid.y[j],
             grad,
         );
+    };
+    for (&grad, &j) in gradients.iter().zip(packed) {
+        add(j as usize, grad);
+    }
+    for (&slot, &k) in incoming_slots.iter().zip(incoming_partners) {
+        add(k as usize, all_gradients[slot]);
     }
     sums
 }
 
-/// Accelerations of fluid particle i: momentum with artificial viscosity and gravity
-/// (eqs. 5-7) over its in-range fluid pairs `fluid_neighbors` with their stored kernel
-/// `gradients`, then the walls' part (the repulsion of eqs. 9-11 with its reaction for the
-/// loads of eq. 12, for the paper's walls).
+/// The momentum pairs (eqs. 5-7) of particle i's packed pairs `packed` with their stored
+/// kernel `gradients`: with c_ij = (P_i/ρ_i² + P_j/ρ_j² + Π_ij) (dW/dr)/r, the pair
+/// accelerates i by −m_j c_ij (x_i − x_j) and j by +m_i c_ij (x_i − x_j). The higher
+/// particles' parts go into `for_higher` (x, y), i's (with gravity) is returned.
 #[inline]
-pub fn particle_forces<W: WallModel>(
+pub fn momentum_pairs(
     i: usize,
     fluid: &FluidSide<'_>,
-    fluid_neighbors: &[u32],
-    gradients: &[Real],
-    walls: &W,
-    out: &mut ParticleRates,
-) {
+    (packed, gradients): (&[u32], &[Real]),
+    (for_higher_x, for_higher_y): (&mut [Real], &mut [Real]),
+) -> (Real, Real) {
     let FluidSide {
         particles: f,
         velocities: [vx, vy],
@@ -175,10 +307,15 @@ pub fn particle_forces<W: WallModel>(
     let (vx, vy, pressure_term) = (&vx[..n], &vy[..n], &pressure_term[..n]);
     let (xi, yi) = (c.x[i], c.y[i]);
     let (vxi, vyi) = (vx[i], vy[i]);
-    let rho_i = c.density[i];
+    let (rho_i, m_i) = (c.density[i], c.mass[i]);
     let pressure_term_i = pressure_term[i];
     let (mut ax, mut ay) = (0.0, -GRAVITY);
-    for (&grad, &j) in gradients.iter().zip(fluid_neighbors) {
+    for (((&grad, &j), out_x), out_y) in gradients
+        .iter()
+        .zip(packed)
+        .zip(for_higher_x)
+        .zip(for_higher_y)
+    {
         let j = j as usize;
         let dx = xi - c.x[j];
         let dy = yi - c.y[j];
@@ -187,9 +324,34 @@ pub fn particle_forces<W: WallModel>(
         let pi_ij = physics
             .viscosity
             .pi(v_dot_r, r2, 0.5 * (rho_i + c.density[j]));
-        let coefficient = c.mass[j] * (pressure_term_i + pressure_term[j] + pi_ij) * grad;
-        ax -= coefficient * dx;
-        ay -= coefficient * dy;
+        let coefficient = (pressure_term_i + pressure_term[j] + pi_ij) * grad;
+        let (cx, cy) = (coefficient * dx, coefficient * dy);
+        ax -= c.mass[j] * cx;
+        ay -= c.mass[j] * cy;
+        *out_x = m_i * cx;
+        *out_y = m_i * cy;
+    }
+    (ax, ay)
+}
+
+/// Accelerations of fluid particle i: its own pairs' part `own` (`momentum_pairs`, with
+/// gravity) and what its lower neighbours left for it (`for_higher` at its incoming `slots`),
+/// then the walls' part (the repulsion of eqs. 9-11 with its reaction for the loads of eq. 12,
+/// for the paper's walls).
+#[inline]
+pub fn particle_forces<W: WallModel>(
+    i: usize,
+    fluid: &FluidSide<'_>,
+    own: (Real, Real),
+    slots: &[usize],
+    (for_higher_x, for_higher_y): (&[Real], &[Real]),
+    walls: &W,
+    out: &mut ParticleRates,
+) {
+    let (mut ax, mut ay) = own;
+    for &slot in slots {
+        ax += for_higher_x[slot];
+        ay += for_higher_y[slot];
     }
     out.ax = ax;
     out.ay = ay;
@@ -202,7 +364,9 @@ mod tests {
     use crate::sph::diffusion::{fill_volumes, DensityDiffusion, NoDiffusion, WithVolumes};
     use crate::sph::eos::Tait;
     use crate::sph::kernel::{Kernel, KernelShape};
+    use crate::sph::rates::FluidPhysics;
     use crate::sph::shifting::{ParticleShifting, Shift};
+    use crate::sph::viscosity::ArtificialViscosity;
 
     const SPACING: Real = 0.005;
     const SOUND_SPEED: Real = 25.0;
@@ -235,38 +399,66 @@ mod tests {
         fluid
     }
 
-    /// The continuity rates of every particle, all others as neighbours (the kernel is zero
-    /// beyond 2h), by the geometry pass's loop; checks that the stored-gradient loop agrees.
+    /// Every pair of `n` particles listed once, in the list of its lower index: the offsets
+    /// and the higher indices.
+    fn all_pairs(n: usize) -> (Vec<usize>, Vec<u32>) {
+        let mut offsets = vec![0];
+        let mut higher = Vec::new();
+        for i in 0..n {
+            higher.extend((i + 1..n).map(|j| j as u32));
+            offsets.push(higher.len());
+        }
+        (offsets, higher)
+    }
+
+    /// The continuity rates of every particle, every pair listed (the kernel is zero beyond
+    /// 2h), by the geometry pass and the gather; checks that the stored-gradient loop gives the
+    /// same pair parts.
     fn rates<D: DiffusionTerm>(
         fluid: &FluidParticles,
         kernel: &GradientTable,
         diffusion: &D,
     ) -> Vec<Real> {
         let n = fluid.len();
-        (0..n)
-            .map(|i| {
-                let neighbors: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).collect();
-                let mut gradients = vec![0.0; n - 1];
-                let mut in_range = vec![0; n - 1];
-                let (rate, count) = pair_geometry(
+        let (offsets, higher) = all_pairs(n);
+        let slots = higher.len();
+        let (mut gradients, mut packed, mut for_higher) =
+            (vec![0.0; slots], vec![0; slots], vec![0.0; slots]);
+        let mut own = vec![(0.0, 0); n];
+        for_blocks(
+            &offsets,
+            0,
+            ((&mut gradients[..], &mut packed[..]), &mut for_higher[..]),
+            &mut own,
+            &|i, slots, own| {
+                *own = pair_geometry(
                     i,
                     kernel,
                     fluid,
-                    &neighbors,
-                    &mut gradients,
-                    &mut in_range,
+                    &higher[offsets[i]..offsets[i + 1]],
+                    slots,
                     diffusion,
                 );
-                let cached = cached_density_rate(
+            },
+        );
+        let mut incoming = Incoming::default();
+        incoming.build(&offsets, own.iter().map(|o| o.1), &packed);
+        (0..n)
+            .map(|i| {
+                let (rate, count) = own[i];
+                let range = offsets[i]..offsets[i] + count;
+                let mut again = vec![0.0; count];
+                let cached = continuity_pairs(
                     i,
                     fluid,
-                    &in_range[..count],
-                    &gradients[..count],
+                    (&packed[range.clone()], &gradients[range.clone()]),
+                    &mut again,
                     diffusion,
                 );
-                // The same terms, summed without the skin's zeros: rounding only.
+                // The same pair terms, summed without the skin's zeros: rounding only.
                 assert!((cached - rate).abs() <= 1e-12 * rate.abs().max(1e-300));
-                rate
+                assert_eq!(again, for_higher[range]);
+                gathered(rate, incoming.of(i).0, &for_higher)
             })
             .collect()
     }
@@ -422,7 +614,14 @@ mod tests {
                 table.at(dx * dx + dy * dy)
             })
             .collect();
-        shifting.shift(&fluid_shift_sums(i, fluid, &neighbors, &gradients))
+        // Every neighbour as i's own (none incoming): the sums treat both alike.
+        shifting.shift(&fluid_shift_sums(
+            i,
+            fluid,
+            (&neighbors, &gradients),
+            (&[], &[]),
+            &[],
+        ))
     }
 
     #[test]
@@ -498,7 +697,7 @@ mod tests {
         let table = GradientTable::new(&kernel);
         let rates = rates(&fluid, &table, &NoDiffusion);
         for (i, &rate) in rates.iter().enumerate() {
-            let expected: Real = (0..fluid.len())
+            let terms: Vec<Real> = (0..fluid.len())
                 .filter(|&j| j != i)
                 .map(|j| {
                     let (dx, dy) = (fluid.x[i] - fluid.x[j], fluid.y[i] - fluid.y[j]);
@@ -506,8 +705,121 @@ mod tests {
                         (fluid.vx[i] - fluid.vx[j]) * dx + (fluid.vy[i] - fluid.vy[j]) * dy;
                     fluid.mass[j] * v_dot_r * table.at(dx * dx + dy * dy)
                 })
-                .sum();
-            assert_eq!(rate, expected);
+                .collect();
+            let expected: Real = terms.iter().sum();
+            let scale: Real = terms.iter().map(|t| t.abs()).sum();
+            // The same ~20 products per particle summed in another order (each pair's from the
+            // lower particle's slots): rounding of 1e-16 each, well inside 1e-13 of their sum.
+            assert!(
+                (rate - expected).abs() <= 1e-13 * scale,
+                "{i}: {rate} vs {expected}"
+            );
         }
+    }
+
+    #[test]
+    fn the_momentum_pairs_are_eq_5_and_conserve_momentum() {
+        // Moving, compressed, jittered particles: each pair computed once must give every
+        // particle the acceleration of eq. (5) summed over all its neighbours, and Σ m_i a_i
+        // must be the weight alone (the pair forces cancel: Newton's third law, pair by pair).
+        let mut fluid = lattice(9, 7, 0.4);
+        let eos = Tait::new(REFERENCE_DENSITY, SOUND_SPEED);
+        for k in 0..fluid.len() {
+            fluid.vx[k] = 0.05 * ((k * 37 % 11) as Real - 5.0);
+            fluid.vy[k] = -0.03 * ((k * 17 % 7) as Real - 3.0);
+            fluid.density[k] += 2.0 * ((k * 13 % 5) as Real - 2.0);
+            fluid.pressure[k] = eos.pressure(fluid.density[k]);
+        }
+        let kernel = kernel(KernelShape::WendlandC2);
+        let physics = FluidPhysics::new(
+            kernel,
+            eos,
+            ArtificialViscosity {
+                alpha: 0.02,
+                sound_speed: SOUND_SPEED,
+                smoothing_length: kernel.smoothing_length(),
+            },
+        );
+        let n = fluid.len();
+        let pressure_term: Vec<Real> = (0..n)
+            .map(|k| fluid.pressure[k] / fluid.density[k].powi(2))
+            .collect();
+        let side = FluidSide {
+            particles: &fluid,
+            velocities: [&fluid.vx, &fluid.vy],
+            pressure_term: &pressure_term,
+            physics: &physics,
+        };
+        let (offsets, higher) = all_pairs(n);
+        let slots = higher.len();
+        let (mut gradients, mut packed) = (vec![0.0; slots], vec![0; slots]);
+        let mut counts = vec![0; n];
+        for i in 0..n {
+            let range = offsets[i]..offsets[i + 1];
+            let mut unused = vec![0.0; range.len()];
+            (_, counts[i]) = pair_geometry(
+                i,
+                &physics.gradients,
+                &fluid,
+                &higher[range.clone()],
+                (
+                    (&mut gradients[range.clone()], &mut packed[range]),
+                    &mut unused,
+                ),
+                &NoDiffusion,
+            );
+        }
+        let mut incoming = Incoming::default();
+        incoming.build(&offsets, counts.iter().copied(), &packed);
+        let (mut for_x, mut for_y) = (vec![0.0; slots], vec![0.0; slots]);
+        let own: Vec<(Real, Real)> = (0..n)
+            .map(|i| {
+                let range = offsets[i]..offsets[i] + counts[i];
+                momentum_pairs(
+                    i,
+                    &side,
+                    (&packed[range.clone()], &gradients[range.clone()]),
+                    (&mut for_x[range.clone()], &mut for_y[range]),
+                )
+            })
+            .collect();
+        let (mut total_x, mut total_y, mut scale) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            let slots = incoming.of(i).0;
+            let ax = gathered(own[i].0, slots, &for_x);
+            let ay = gathered(own[i].1, slots, &for_y);
+            // Eq. (5) over every other particle, from the particle's side alone.
+            let (mut ex, mut ey, mut magnitude) = (0.0, -crate::GRAVITY, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                let (dx, dy) = (fluid.x[i] - fluid.x[j], fluid.y[i] - fluid.y[j]);
+                let r2 = dx * dx + dy * dy;
+                let v_dot_r = (fluid.vx[i] - fluid.vx[j]) * dx + (fluid.vy[i] - fluid.vy[j]) * dy;
+                let pi =
+                    physics
+                        .viscosity
+                        .pi(v_dot_r, r2, 0.5 * (fluid.density[i] + fluid.density[j]));
+                let c = fluid.mass[j]
+                    * (pressure_term[i] + pressure_term[j] + pi)
+                    * kernel.derivative_over_distance(r2.sqrt());
+                ex -= c * dx;
+                ey -= c * dy;
+                magnitude += (c * dx).abs() + (c * dy).abs();
+            }
+            // The table is within 1e-6 of the kernel from r = h/2 on (the lattice's jitter
+            // keeps pairs beyond 0.2 dp ≥ h/8 apart, where it is within 1e-4): 1e-4 of the
+            // absolute sum bounds it.
+            assert!(
+                (ax - ex).abs() + (ay - ey).abs() <= 1e-4 * magnitude,
+                "{i}: ({ax}, {ay}) vs ({ex}, {ey})"
+            );
+            total_x += fluid.mass[i] * ax;
+            total_y += fluid.mass[i] * (ay + crate::GRAVITY);
+            scale += fluid.mass[i] * magnitude;
+        }
+        // Each pair's two parts cancel to rounding (1e-16 of each of ~1500 terms).
+        assert!(
+            total_x.abs() + total_y.abs() < 1e-13 * scale,
+            "Σ m a = ({total_x}, {total_y}) of {scale}"
+        );
     }
 }

@@ -62,14 +62,20 @@ pub trait DiffusionTerm: Sync {
     /// particle; `NoDiffusion` reads nothing).
     fn particle_density(&self, density: &[Real], i: usize) -> Real;
 
-    /// The contribution of neighbour j to the sum of particle i, whose density is `density_i`,
-    /// with y_i − y_j = `dy` (m) and the pair's (dW/dr)/r = `gradient` (zero beyond 2h);
-    /// `density` holds every particle's density.
+    /// The pair term of particles i and j, (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r, with ρ_i =
+    /// `density_i`, y_i − y_j = `dy` (m) and the pair's (dW/dr)/r = `gradient` (zero beyond
+    /// 2h); `density` holds every particle's density. It is odd in the pair: the term of (j, i)
+    /// is its opposite.
     fn pair(&self, density: &[Real], density_i: Real, j: usize, dy: Real, gradient: Real) -> Real;
 
-    /// Adds particle i's term, from the sum of its pairs' contributions, to its continuity
-    /// rate.
-    fn add(&self, sum: Real, density_rate: &mut Real);
+    /// 2 δ h c_s V_j, V_j = m_j/ρ_j: the weight of a pair term in the rate of particle i when
+    /// its partner is j.
+    fn weight(&self, j: usize) -> Real;
+
+    /// A pair's part of a particle's continuity rate: the velocity part `velocity_part` plus the
+    /// pair term `term` times the partner's `weight` (for `NoDiffusion` exactly the velocity
+    /// part).
+    fn combine(&self, velocity_part: Real, term: Real, weight: Real) -> Real;
 }
 
 /// No density diffusion: the paper's continuity equation (eq. 4).
@@ -88,7 +94,14 @@ impl DiffusionTerm for NoDiffusion {
     }
 
     #[inline(always)]
-    fn add(&self, _sum: Real, _density_rate: &mut Real) {}
+    fn weight(&self, _: usize) -> Real {
+        0.0
+    }
+
+    #[inline(always)]
+    fn combine(&self, velocity_part: Real, _: Real, _: Real) -> Real {
+        velocity_part
+    }
 }
 
 /// The δ-SPH term of Molteni & Colagrossi (2009), with or without the hydrostatic correction of
@@ -180,16 +193,21 @@ impl DiffusionTerm for WithVolumes<'_> {
         density[i]
     }
 
-    /// (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
+    /// (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r.
     #[inline(always)]
     fn pair(&self, density: &[Real], density_i: Real, j: usize, dy: Real, gradient: Real) -> Real {
-        (density_i - density[j] + self.term.hydrostatic_difference(dy)) * gradient * self.volumes[j]
+        (density_i - density[j] + self.term.hydrostatic_difference(dy)) * gradient
     }
 
-    /// D_i = 2 δ h c_s Σ_j (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
     #[inline(always)]
-    fn add(&self, sum: Real, density_rate: &mut Real) {
-        *density_rate += self.term.scale * sum;
+    fn weight(&self, j: usize) -> Real {
+        self.term.scale * self.volumes[j]
+    }
+
+    /// The pair's share of D_i = 2 δ h c_s Σ_j (ρ_i − ρ_j + ρ^H_ij) (dW/dr)/r V_j.
+    #[inline(always)]
+    fn combine(&self, velocity_part: Real, term: Real, weight: Real) -> Real {
+        velocity_part + term * weight
     }
 }
 

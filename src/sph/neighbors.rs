@@ -16,6 +16,8 @@ pub struct CellList {
     sorted: Vec<usize>,
     cell_of: Vec<usize>,
     cursor: Vec<usize>,
+    /// Whether `sorted` is the identity (the particles were permuted into cell order).
+    identity: bool,
 }
 
 impl CellList {
@@ -62,6 +64,7 @@ impl CellList {
             self.cell_start[c + 1] += self.cell_start[c];
         }
         self.sorted.resize(n, 0);
+        self.identity = false;
         // Counting sort, stable: particles keep their relative order inside a cell.
         self.cursor.clear();
         self.cursor.extend_from_slice(&self.cell_start);
@@ -82,6 +85,7 @@ impl CellList {
         for (k, slot) in self.sorted.iter_mut().enumerate() {
             *slot = k;
         }
+        self.identity = true;
     }
 
     fn cell_coordinates(&self, x: Real, y: Real) -> (usize, usize) {
@@ -172,6 +176,41 @@ mod tests {
                 .collect();
             assert_eq!(found, brute, "Verlet list of particle {i}");
         }
+        // Each pair once, in its lower index's list.
+        let mut upper = NeighborList::default();
+        upper.build(&x, &y, &list, &x, &y, range, Queries::HigherIndices);
+        for i in (0..n).step_by(7) {
+            let mut found: Vec<usize> = upper.of(i).iter().map(|&j| j as usize).collect();
+            found.sort();
+            let brute: Vec<usize> = verlet
+                .of(i)
+                .iter()
+                .map(|&j| j as usize)
+                .filter(|&j| j > i)
+                .collect::<std::collections::BTreeSet<_>>()
+                .into_iter()
+                .collect();
+            assert_eq!(found, brute, "upper list of particle {i}");
+        }
+        assert_eq!(2 * upper.pair_count(), verlet.pair_count());
+        // The same with the points put in cell order, where the search skips the lower
+        // positions of each cell row.
+        let order = list.sorted_order().to_vec();
+        let (sx, sy): (Vec<Real>, Vec<Real>) = order.iter().map(|&k| (x[k], y[k])).unzip();
+        list.mark_permuted();
+        upper.build(&sx, &sy, &list, &sx, &sy, range, Queries::HigherIndices);
+        for i in 0..n {
+            let found: Vec<usize> = upper.of(i).iter().map(|&j| j as usize).collect();
+            let mut sorted_found = found.clone();
+            sorted_found.sort();
+            let brute: Vec<usize> = (i + 1..n)
+                .filter(|&k| (sx[k] - sx[i]).powi(2) + (sy[k] - sy[i]).powi(2) < range * range)
+                .collect();
+            assert_eq!(
+                sorted_found, brute,
+                "upper list of particle {i} in cell order"
+            );
+        }
         // The order is a permutation.
         let mut order = list.sorted_order().to_vec();
         order.sort();
@@ -195,6 +234,9 @@ struct BlockList {
 pub enum Queries {
     /// The listed points' own (fluid pairs): a point is not its own neighbour.
     SamePoints,
+    /// The listed points' own, each pair once, in the list of its lower index (j > i only): for
+    /// pair loops that use a pair for both its particles.
+    HigherIndices,
     /// Other points' (fluid particles near wall particles).
     OtherPoints,
 }
@@ -211,7 +253,7 @@ pub struct NeighborList {
 impl NeighborList {
     /// Rebuilds the list of, for every query point (`qx[i]`, `qy[i]`), the points of `cells` (built
     /// on `px`, `py`) closer than `radius`; with `Queries::SamePoints` each point's list skips
-    /// the point itself.
+    /// the point itself, with `Queries::HigherIndices` every point up to itself.
     /// Blocks of query points are searched in parallel, then joined in order: the result does
     /// not depend on the thread count.
     #[allow(clippy::too_many_arguments)]
@@ -228,7 +270,9 @@ impl NeighborList {
         use rayon::prelude::*;
         debug_assert!(radius <= cells.cell_size() * (1.0 + 1e-12));
         let radius_squared = radius * radius;
-        let exclude_self = queries == Queries::SamePoints;
+        let exclude_self = queries != Queries::OtherPoints;
+        let exclude_lower = queries == Queries::HigherIndices;
+        let skip_lower_positions = exclude_lower && cells.identity;
         let sorted = cells.sorted_order();
         let block_count = qx.len().div_ceil(BUILD_BLOCK);
         self.blocks.resize_with(block_count, BlockList::default);
@@ -247,14 +291,19 @@ impl NeighborList {
                         // is most of the lists' memory.
                         block.indices.resize((count + candidates) * 5 / 4, 0);
                     }
-                    for range in ranges {
+                    for mut range in ranges {
+                        if skip_lower_positions {
+                            // Cell order is index order: the indices up to i come first.
+                            range.start = range.start.max(i + 1).min(range.end);
+                        }
                         for &j in &sorted[range] {
                             let dx = x - px[j];
                             let dy = y - py[j];
                             // Branch-free append: the slot is always written and kept only when
                             // the point is in range (the test is unpredictable, a third pass).
-                            let keep =
-                                (dx * dx + dy * dy < radius_squared) & !(exclude_self && i == j);
+                            let keep = (dx * dx + dy * dy < radius_squared)
+                                & !(exclude_self && i == j)
+                                & !(exclude_lower && j < i);
                             block.indices[count] = j as u32;
                             count += keep as usize;
                         }

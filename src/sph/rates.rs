@@ -23,8 +23,8 @@ pub struct ParticleRates {
     pub reaction: BoundaryReaction,
     /// Smallest normal distance to an interacting wall particle (m), for Δt_3 (section 3.5).
     pub nearest_wall: Real,
-    /// How many of the particle's listed neighbours are within 2h: the pair cache packs them
-    /// at the front of the particle's list slots.
+    /// How many of the particle's listed (higher) neighbours are within 2h: the pair cache
+    /// packs them at the front of the particle's list slots.
     pub pairs_in_range: usize,
 }
 
