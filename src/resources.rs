@@ -5,9 +5,10 @@
 use crate::case::Case;
 use crate::{Real, GRAVITY};
 
-/// Memory per particle (bytes): `slosh bench` measures 909 B per particle at 16× the paper's
-/// resolution (docs/performance.md); 1 KiB leaves a margin.
-pub const BYTES_PER_PARTICLE: Real = 1024.0;
+/// Memory per particle (bytes): at 16× the paper's resolution `slosh bench` measures 965 B per
+/// particle for the paper's model and 1094 B for the recommended one (dummy walls, Wendland C2
+/// at h = 1.6 dp: more pairs; 2026-12-25, docs/performance.md); 1.25 KiB leaves a margin.
+pub const BYTES_PER_PARTICLE: Real = 1280.0;
 
 /// Memory per motion time step (bytes): the run keeps time, reference and moment of every step
 /// (3 × 8 B) for the analysis, and a sweep's result copies them once more.

@@ -79,7 +79,9 @@ where
 #[derive(Debug, Clone, Default)]
 pub struct Incoming {
     offsets: Vec<usize>,
-    slots: Vec<usize>,
+    /// Slot indices as u32: a list of more than 2³² pairs (over 150 GB of pair arrays) is
+    /// refused by the memory check long before (`resources`).
+    slots: Vec<u32>,
     partners: Vec<u32>,
     /// Scratch: the next free entry of each particle.
     cursor: Vec<usize>,
@@ -113,7 +115,8 @@ impl Incoming {
         for (i, count) in counts.enumerate() {
             for (slot, &j) in (offsets[i]..).zip(&packed[offsets[i]..offsets[i] + count]) {
                 let entry = &mut self.cursor[j as usize];
-                self.slots[*entry] = slot;
+                self.slots[*entry] =
+                    u32::try_from(slot).expect("the memory check refuses 2^32 pairs");
                 self.partners[*entry] = i as u32;
                 *entry += 1;
             }
@@ -122,7 +125,7 @@ impl Incoming {
 
     /// The slots and lower neighbours of particle j's pairs held by those neighbours.
     #[inline]
-    pub fn of(&self, j: usize) -> (&[usize], &[u32]) {
+    pub fn of(&self, j: usize) -> (&[u32], &[u32]) {
         let range = self.offsets[j]..self.offsets[j + 1];
         (&self.slots[range.clone()], &self.partners[range])
     }
@@ -247,8 +250,10 @@ pub fn continuity_pairs<D: DiffusionTerm>(
 /// `own` plus the parts that particle's lower neighbours left for it: `terms` at its
 /// incoming `slots`.
 #[inline]
-pub fn gathered(own: Real, slots: &[usize], terms: &[Real]) -> Real {
-    slots.iter().fold(own, |sum, &slot| sum + terms[slot])
+pub fn gathered(own: Real, slots: &[u32], terms: &[Real]) -> Real {
+    slots
+        .iter()
+        .fold(own, |sum, &slot| sum + terms[slot as usize])
 }
 
 /// The particle-shift sums of particle i (∇C, ∇·r, ∇ρ; `sph::shifting`) over its fluid pairs
@@ -260,7 +265,7 @@ pub fn fluid_shift_sums(
     i: usize,
     fluid: &FluidParticles,
     (packed, gradients): (&[u32], &[Real]),
-    (incoming_slots, incoming_partners): (&[usize], &[u32]),
+    (incoming_slots, incoming_partners): (&[u32], &[u32]),
     all_gradients: &[Real],
 ) -> ShiftSums {
     let (xi, yi, density_i) = (fluid.x[i], fluid.y[i], fluid.density[i]);
@@ -279,7 +284,7 @@ pub fn fluid_shift_sums(
         add(j as usize, grad);
     }
     for (&slot, &k) in incoming_slots.iter().zip(incoming_partners) {
-        add(k as usize, all_gradients[slot]);
+        add(k as usize, all_gradients[slot as usize]);
     }
     sums
 }
@@ -343,13 +348,14 @@ pub fn particle_forces<W: WallModel>(
     i: usize,
     fluid: &FluidSide<'_>,
     own: (Real, Real),
-    slots: &[usize],
+    slots: &[u32],
     (for_higher_x, for_higher_y): (&[Real], &[Real]),
     walls: &W,
     out: &mut ParticleRates,
 ) {
     let (mut ax, mut ay) = own;
     for &slot in slots {
+        let slot = slot as usize;
         ax += for_higher_x[slot];
         ay += for_higher_y[slot];
     }
