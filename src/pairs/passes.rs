@@ -96,7 +96,7 @@ impl Incoming {
         counts: impl Iterator<Item = usize> + Clone,
         packed: &[u32],
     ) {
-        let n = offsets.len() - 1;
+        let n = offsets.len().saturating_sub(1);
         self.offsets.clear();
         self.offsets.resize(n + 1, 0);
         for (i, count) in counts.clone().enumerate() {
