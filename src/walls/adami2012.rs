@@ -97,6 +97,9 @@ use crate::sph::shifting::ShiftSums;
 use crate::sph::viscosity::{ArtificialViscosity, WallSlip};
 use crate::{Real, GRAVITY};
 
+/// Wall particles per parallel work item of `prepare_forces`.
+const WALL_BLOCK: usize = 256;
+
 /// The rigid motion of the tank at the current placement, for the wall velocities and the
 /// acceleration of eq. (27).
 #[derive(Debug, Clone, Copy, Default)]
@@ -474,58 +477,77 @@ impl WallModel for DummyWalls {
     /// The wall pressures of eq. (27) with the fluid pressures just computed, and their
     /// densities (eq. 28); with no slip also the wall velocities of the viscous term, ṽ_w =
     /// 2 v_w − v̂_w (eq. 23) with v̂_w the Shepard average of the viscous term's fluid velocities
-    /// (eq. 22). One pass over the fluid–wall pairs in a fixed order.
+    /// (eq. 22). In parallel over the wall particles, each summing its fluid pairs in
+    /// increasing fluid order (`WallPairs::fluid_of`): the result does not depend on the
+    /// thread count.
     fn prepare_forces(&mut self, fluid: &FluidSide<'_>) {
+        use rayon::prelude::*;
         let f = fluid.particles;
         let [fluid_vx, fluid_vy] = fluid.velocities;
-        for s in &mut self.sums {
-            *s = [0.0; 6];
-        }
         let b = &self.particles;
+        let (pairs, kernel) = (&self.pairs, &self.kernel);
         // The fluid velocities of eq. (22) only matter with no slip.
         let no_slip = self.slip == WallSlip::NoSlip;
-        for i in 0..f.len() {
-            for &a in self.pairs.of(i) {
-                let a = a as usize;
-                let (rx, ry) = (b.x[a] - f.x[i], b.y[a] - f.y[i]);
-                let w = self.kernel.value((rx * rx + ry * ry).sqrt());
-                if w == 0.0 {
-                    continue;
+        self.sums
+            .par_iter_mut()
+            .with_min_len(WALL_BLOCK)
+            .enumerate()
+            .for_each(|(a, sums)| {
+                let mut s = [0.0; 6];
+                let (xa, ya) = (b.x[a], b.y[a]);
+                for &i in pairs.fluid_of(a) {
+                    let i = i as usize;
+                    let (rx, ry) = (xa - f.x[i], ya - f.y[i]);
+                    let w = kernel.value((rx * rx + ry * ry).sqrt());
+                    if w == 0.0 {
+                        continue;
+                    }
+                    s[0] += w;
+                    s[1] += f.pressure[i] * w;
+                    s[2] += f.density[i] * rx * w;
+                    s[3] += f.density[i] * ry * w;
+                    if no_slip {
+                        s[4] += fluid_vx[i] * w;
+                        s[5] += fluid_vy[i] * w;
+                    }
                 }
-                let s = &mut self.sums[a];
-                s[0] += w;
-                s[1] += f.pressure[i] * w;
-                s[2] += f.density[i] * rx * w;
-                s[3] += f.density[i] * ry * w;
-                if no_slip {
-                    s[4] += fluid_vx[i] * w;
-                    s[5] += fluid_vy[i] * w;
-                }
-            }
-        }
-        for a in 0..b.len() {
-            let [weight, pressure, rho_rx, rho_ry, vx_sum, vy_sum] = self.sums[a];
-            let p = if weight > 0.0 {
-                let acceleration = self.motion.acceleration_at([b.x[a], b.y[a]]);
-                extrapolated_pressure([weight, pressure, rho_rx, rho_ry], acceleration)
-            } else {
-                0.0
-            };
-            let rho = self.eos.density(p);
-            self.pressure[a] = p;
-            self.density[a] = rho;
-            self.pressure_term[a] = p / (rho * rho);
-            // Eq. (23) with eq. (22)'s v̂_w = Σ v_f W / Σ W; a wall particle without fluid
-            // neighbours (it has no pair term either) keeps its rigid velocity.
-            (self.no_slip_vx[a], self.no_slip_vy[a]) = if no_slip && weight > 0.0 {
-                (
-                    2.0 * self.vx[a] - vx_sum / weight,
-                    2.0 * self.vy[a] - vy_sum / weight,
-                )
-            } else {
-                (self.vx[a], self.vy[a])
-            };
-        }
+                *sums = s;
+            });
+        let (motion, eos) = (&self.motion, &self.eos);
+        let (vx, vy) = (&self.vx, &self.vy);
+        (
+            &mut self.pressure,
+            &mut self.density,
+            &mut self.pressure_term,
+            &mut self.no_slip_vx,
+            &mut self.no_slip_vy,
+            &self.sums,
+        )
+            .into_par_iter()
+            .with_min_len(WALL_BLOCK)
+            .enumerate()
+            .for_each(
+                |(a, (pressure, density, pressure_term, no_slip_vx, no_slip_vy, sums))| {
+                    let [weight, pressure_sum, rho_rx, rho_ry, vx_sum, vy_sum] = *sums;
+                    let p = if weight > 0.0 {
+                        let acceleration = motion.acceleration_at([b.x[a], b.y[a]]);
+                        extrapolated_pressure([weight, pressure_sum, rho_rx, rho_ry], acceleration)
+                    } else {
+                        0.0
+                    };
+                    let rho = eos.density(p);
+                    *pressure = p;
+                    *density = rho;
+                    *pressure_term = p / (rho * rho);
+                    // Eq. (23) with eq. (22)'s v̂_w = Σ v_f W / Σ W; a wall particle without fluid
+                    // neighbours (it has no pair term either) keeps its rigid velocity.
+                    (*no_slip_vx, *no_slip_vy) = if no_slip && weight > 0.0 {
+                        (2.0 * vx[a] - vx_sum / weight, 2.0 * vy[a] - vy_sum / weight)
+                    } else {
+                        (vx[a], vy[a])
+                    };
+                },
+            );
     }
 
     /// The wall particles' part of eq. (4): Σ_w m_w (v_i − v_w)·∇_i W_iw.

@@ -17,6 +17,13 @@ pub struct WallPairs {
     skin: Real,
     /// Fluid and wall positions at the last build; None before the first.
     built_at: Option<[BuildPositions; 2]>,
+    /// The transpose of `list`: for every wall particle, the fluid particles whose lists hold
+    /// it, in increasing order, where they start in `by_wall` (one more entry than wall
+    /// particles). A loop over the wall particles then meets each one's pairs in the order a
+    /// loop over the fluid does, so it can run in parallel and sum in the same order.
+    by_wall_offsets: Vec<usize>,
+    /// The fluid particles of each wall particle's pairs.
+    by_wall: Vec<u32>,
 }
 
 impl WallPairs {
@@ -28,6 +35,8 @@ impl WallPairs {
             list: NeighborList::default(),
             skin,
             built_at: None,
+            by_wall_offsets: Vec::new(),
+            by_wall: Vec::new(),
         }
     }
 
@@ -43,9 +52,41 @@ impl WallPairs {
             self.cells.cell_size(),
             Queries::OtherPoints,
         );
+        self.transpose(fluid.len(), walls.len());
         let [fluid_at_build, walls_at_build] = self.built_at.get_or_insert_with(Default::default);
         fluid_at_build.record(&fluid.x, &fluid.y);
         walls_at_build.record(&walls.x, &walls.y);
+    }
+
+    /// Lists, for each of the `wall_count` wall particles, the fluid particles (of `fluid_count`)
+    /// whose lists hold it, in increasing order (a counting sort).
+    fn transpose(&mut self, fluid_count: usize, wall_count: usize) {
+        let offsets = &mut self.by_wall_offsets;
+        offsets.clear();
+        offsets.resize(wall_count + 1, 0);
+        for i in 0..fluid_count {
+            for &a in self.list.of(i) {
+                offsets[a as usize + 1] += 1;
+            }
+        }
+        for a in 0..wall_count {
+            offsets[a + 1] += offsets[a];
+        }
+        self.by_wall.resize(offsets[wall_count], 0);
+        // Each wall particle's next free entry, kept in the offsets' own slots: after the
+        // loop entry a holds where a's list ends, which is where a + 1's starts.
+        for i in 0..fluid_count {
+            for &a in self.list.of(i) {
+                let entry = &mut offsets[a as usize];
+                self.by_wall[*entry] = i as u32;
+                *entry += 1;
+            }
+        }
+        // Shift back: a's list starts where a − 1's ends.
+        for a in (1..=wall_count).rev() {
+            offsets[a] = offsets[a - 1];
+        }
+        offsets[0] = 0;
     }
 
     /// Rebuilds the list if a pair may have come into range since it was built: the largest
@@ -71,5 +112,54 @@ impl WallPairs {
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
         self.list.of(i)
+    }
+
+    /// The fluid particles whose lists hold wall particle a, in increasing order (the list
+    /// must have been built).
+    #[inline]
+    pub fn fluid_of(&self, a: usize) -> &[u32] {
+        &self.by_wall[self.by_wall_offsets[a]..self.by_wall_offsets[a + 1]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_wall_particle_lists_the_fluid_particles_that_list_it_in_increasing_order() {
+        // Scattered fluid points and wall points on a row below them; a range that gives each
+        // fluid point a few wall partners and leaves some wall points without any.
+        let mut fluid = FluidParticles::default();
+        for k in 0..200 {
+            let x = ((k * 37) % 101) as Real * 0.01;
+            let y = 0.002 + ((k * 53) % 6) as Real * 0.002;
+            fluid.push([x, y], 1000.0, 0.0, 0.01);
+        }
+        let mut walls = BoundaryParticles::default();
+        for k in 0..150 {
+            let (x, y) = (k as Real * 0.008 - 0.1, -0.002 * (k % 3) as Real);
+            walls.tank_x.push(x);
+            walls.tank_y.push(y);
+            walls.x.push(x);
+            walls.y.push(y);
+        }
+        let mut pairs = WallPairs::new(0.012, 0.002);
+        pairs.rebuild(&fluid, &walls);
+        let mut listed = 0;
+        for a in 0..walls.x.len() {
+            let expected: Vec<u32> = (0..fluid.len() as u32)
+                .filter(|&i| pairs.of(i as usize).contains(&(a as u32)))
+                .collect();
+            assert_eq!(pairs.fluid_of(a), &expected[..], "wall particle {a}");
+            listed += expected.len();
+        }
+        let total: usize = (0..fluid.len()).map(|i| pairs.of(i).len()).sum();
+        assert_eq!(listed, total);
+        assert!(
+            total > fluid.len(),
+            "the set-up should give most points several pairs"
+        );
+        assert!((0..walls.x.len()).any(|a| pairs.fluid_of(a).is_empty()));
     }
 }
