@@ -13,12 +13,12 @@ use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, ParticleOrde
 use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::sph::shifting::{ParticleShifting, Shift};
-use crate::sph::SERIAL_LOOP;
+use crate::sph::{PAIR_BLOCK, SERIAL_LOOP};
 use crate::walls::{FluidSide, WallModel};
 use crate::Real;
 use passes::{
     continuity_pairs, fluid_shift_sums, for_blocks, gathered, momentum_pairs, pair_geometry,
-    particle_forces, Incoming, BLOCK,
+    particle_forces, Incoming,
 };
 use rayon::prelude::*;
 
@@ -289,7 +289,7 @@ impl PairCache {
         let (incoming, for_higher) = (&self.incoming, &self.for_higher[0]);
         self.rates
             .par_iter_mut()
-            .with_min_len(BLOCK)
+            .with_min_len(PAIR_BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
                 out.density_rate = gathered(out.density_rate, incoming.of(i).0, for_higher);
@@ -367,7 +367,7 @@ impl PairCache {
         let particles = &*fluid;
         self.shifts
             .par_iter_mut()
-            .with_min_len(BLOCK)
+            .with_min_len(PAIR_BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
                 let own = offsets[i]..offsets[i] + rates[i].pairs_in_range;
@@ -455,7 +455,7 @@ impl PairCache {
         let [for_higher_x, for_higher_y] = &self.for_higher;
         self.rates
             .par_iter_mut()
-            .with_min_len(BLOCK)
+            .with_min_len(PAIR_BLOCK)
             .enumerate()
             .for_each(|(i, out)| {
                 particle_forces(

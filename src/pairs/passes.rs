@@ -12,14 +12,14 @@
 
 use crate::sph::diffusion::DiffusionTerm;
 use crate::sph::kernel::GradientTable;
+use crate::sph::neighbors::Transpose;
 use crate::sph::particles::{Columns, FluidParticles};
 use crate::sph::rates::ParticleRates;
 use crate::sph::shifting::ShiftSums;
 use crate::walls::{FluidSide, WallModel};
 use crate::{Real, GRAVITY};
 
-/// Particles per parallel work item: large enough to amortise the scheduling.
-pub const BLOCK: usize = 256;
+use crate::sph::PAIR_BLOCK;
 
 /// Per-slot arrays that a pass writes, split along the particles' slot ranges so that threads
 /// write disjoint parts: a mutable slice, or a pair of them.
@@ -44,7 +44,7 @@ impl<A: Slots, B: Slots> Slots for (A, B) {
 
 /// Runs `work(i, slots of i, per-particle value of i)` for every particle of the block starting
 /// at `first` (`particles` holds one value per particle of the block, `slots` their slots as
-/// `offsets` places them), splitting both in halves down to `BLOCK` particles, in parallel,
+/// `offsets` places them), splitting both in halves down to `PAIR_BLOCK` particles, in parallel,
 /// without locks or allocation.
 pub fn for_blocks<S, P, F>(offsets: &[usize], first: usize, slots: S, particles: &mut [P], work: &F)
 where
@@ -53,7 +53,7 @@ where
     F: Fn(usize, S, &mut P) + Sync,
 {
     let count = particles.len();
-    if count <= BLOCK {
+    if count <= PAIR_BLOCK {
         let mut rest = slots;
         for (k, particle) in particles.iter_mut().enumerate() {
             let i = first + k;
@@ -77,15 +77,7 @@ where
 /// neighbour's part of the pair arrays) and the neighbours, in increasing neighbour order.
 /// The transpose of the packed pairs within 2h, rebuilt after every geometry pass.
 #[derive(Debug, Clone, Default)]
-pub struct Incoming {
-    offsets: Vec<usize>,
-    /// Slot indices as u32: a list of more than 2³² pairs (over 150 GB of pair arrays) is
-    /// refused by the memory check long before (`resources`).
-    slots: Vec<u32>,
-    partners: Vec<u32>,
-    /// Scratch: the next free entry of each particle.
-    cursor: Vec<usize>,
-}
+pub struct Incoming(Transpose);
 
 impl Incoming {
     /// Rebuilds it for `offsets.len() − 1` particles whose packed in-range higher neighbours are
@@ -96,38 +88,16 @@ impl Incoming {
         counts: impl Iterator<Item = usize> + Clone,
         packed: &[u32],
     ) {
-        let n = offsets.len().saturating_sub(1);
-        self.offsets.clear();
-        self.offsets.resize(n + 1, 0);
-        for (i, count) in counts.clone().enumerate() {
-            for &j in &packed[offsets[i]..offsets[i] + count] {
-                self.offsets[j as usize + 1] += 1;
-            }
-        }
-        for k in 0..n {
-            self.offsets[k + 1] += self.offsets[k];
-        }
-        let total = self.offsets[n];
-        self.slots.resize(total, 0);
-        self.partners.resize(total, 0);
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&self.offsets[..n]);
-        for (i, count) in counts.enumerate() {
-            for (slot, &j) in (offsets[i]..).zip(&packed[offsets[i]..offsets[i] + count]) {
-                let entry = &mut self.cursor[j as usize];
-                self.slots[*entry] =
-                    u32::try_from(slot).expect("the memory check refuses 2^32 pairs");
-                self.partners[*entry] = i as u32;
-                *entry += 1;
-            }
-        }
+        let rows = counts
+            .enumerate()
+            .map(|(i, count)| (offsets[i], &packed[offsets[i]..offsets[i] + count]));
+        self.0.build(offsets.len().saturating_sub(1), rows);
     }
 
     /// The slots and lower neighbours of particle j's pairs held by those neighbours.
     #[inline]
     pub fn of(&self, j: usize) -> (&[u32], &[u32]) {
-        let range = self.offsets[j]..self.offsets[j + 1];
-        (&self.slots[range.clone()], &self.partners[range])
+        self.0.of(j)
     }
 }
 

@@ -18,3 +18,7 @@ pub mod viscosity;
 /// Particles per parallel chunk of the per-particle update loops: below this they run on one
 /// thread (at the paper's resolution the scheduling would cost more than the loop).
 pub const SERIAL_LOOP: usize = 8192;
+
+/// Particles per parallel work item of the pair loops (each item visits every pair of its
+/// particles): large enough to amortise the scheduling.
+pub const PAIR_BLOCK: usize = 256;

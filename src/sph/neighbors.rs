@@ -340,6 +340,62 @@ impl NeighborList {
     }
 }
 
+/// A list of pairs seen from its other end: for every column point, the rows that list it, in
+/// increasing row order, and the slot where each row lists it. Built by a stable counting sort;
+/// kept between builds, so that rebuilding allocates nothing once warm.
+#[derive(Debug, Clone, Default)]
+pub struct Transpose {
+    offsets: Vec<usize>,
+    /// Slot indices as u32: a list of more than 2³² pairs (over 150 GB of pair arrays) is
+    /// refused by the memory check long before (`resources`).
+    slots: Vec<u32>,
+    rows: Vec<u32>,
+    /// Scratch: the next free entry of each column point.
+    cursor: Vec<usize>,
+}
+
+impl Transpose {
+    /// Rebuilds it for `column_count` column points from `rows`: for each row in order, the slot
+    /// of its first entry and its entries (column indices below `column_count`).
+    pub fn build<'a>(
+        &mut self,
+        column_count: usize,
+        rows: impl Iterator<Item = (usize, &'a [u32])> + Clone,
+    ) {
+        self.offsets.clear();
+        self.offsets.resize(column_count + 1, 0);
+        for (_, entries) in rows.clone() {
+            for &column in entries {
+                self.offsets[column as usize + 1] += 1;
+            }
+        }
+        for k in 0..column_count {
+            self.offsets[k + 1] += self.offsets[k];
+        }
+        let total = self.offsets[column_count];
+        self.slots.resize(total, 0);
+        self.rows.resize(total, 0);
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.offsets[..column_count]);
+        for (row, (first, entries)) in rows.enumerate() {
+            for (slot, &column) in (first..).zip(entries) {
+                let entry = &mut self.cursor[column as usize];
+                self.slots[*entry] =
+                    u32::try_from(slot).expect("the memory check refuses 2^32 pairs");
+                self.rows[*entry] = row as u32;
+                *entry += 1;
+            }
+        }
+    }
+
+    /// The slots and the rows of the pairs that list column point `column`.
+    #[inline]
+    pub fn of(&self, column: usize) -> (&[u32], &[u32]) {
+        let range = self.offsets[column]..self.offsets[column + 1];
+        (&self.slots[range.clone()], &self.rows[range])
+    }
+}
+
 /// Whether a neighbour-list rebuild may reorder the particles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ParticleOrder {

@@ -95,10 +95,8 @@ use crate::sph::particles::FluidParticles;
 use crate::sph::rates::{FluidPhysics, ParticleRates};
 use crate::sph::shifting::ShiftSums;
 use crate::sph::viscosity::{ArtificialViscosity, WallSlip};
+use crate::sph::PAIR_BLOCK;
 use crate::{Real, GRAVITY};
-
-/// Wall particles per parallel work item of `prepare_forces`.
-const WALL_BLOCK: usize = 256;
 
 /// The rigid motion of the tank at the current placement, for the wall velocities and the
 /// acceleration of eq. (27).
@@ -490,7 +488,7 @@ impl WallModel for DummyWalls {
         let no_slip = self.slip == WallSlip::NoSlip;
         self.sums
             .par_iter_mut()
-            .with_min_len(WALL_BLOCK)
+            .with_min_len(PAIR_BLOCK)
             .enumerate()
             .for_each(|(a, sums)| {
                 let mut s = [0.0; 6];
@@ -524,7 +522,7 @@ impl WallModel for DummyWalls {
             &self.sums,
         )
             .into_par_iter()
-            .with_min_len(WALL_BLOCK)
+            .with_min_len(PAIR_BLOCK)
             .enumerate()
             .for_each(
                 |(a, (pressure, density, pressure_term, no_slip_vx, no_slip_vy, sums))| {

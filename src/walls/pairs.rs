@@ -2,7 +2,7 @@
 //! the walls may have moved a pair into range.
 
 use super::particles::BoundaryParticles;
-use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, Queries};
+use crate::sph::neighbors::{BuildPositions, CellList, NeighborList, Queries, Transpose};
 use crate::sph::particles::FluidParticles;
 use crate::Real;
 
@@ -18,12 +18,10 @@ pub struct WallPairs {
     /// Fluid and wall positions at the last build; None before the first.
     built_at: Option<[BuildPositions; 2]>,
     /// The transpose of `list`: for every wall particle, the fluid particles whose lists hold
-    /// it, in increasing order, where they start in `by_wall` (one more entry than wall
-    /// particles). A loop over the wall particles then meets each one's pairs in the order a
-    /// loop over the fluid does, so it can run in parallel and sum in the same order.
-    by_wall_offsets: Vec<usize>,
-    /// The fluid particles of each wall particle's pairs.
-    by_wall: Vec<u32>,
+    /// it, in increasing order. A loop over the wall particles then meets each one's pairs in
+    /// the order a loop over the fluid does, so it can run in parallel and sum in the same
+    /// order.
+    by_wall: Transpose,
 }
 
 impl WallPairs {
@@ -35,8 +33,7 @@ impl WallPairs {
             list: NeighborList::default(),
             skin,
             built_at: None,
-            by_wall_offsets: Vec::new(),
-            by_wall: Vec::new(),
+            by_wall: Transpose::default(),
         }
     }
 
@@ -52,41 +49,14 @@ impl WallPairs {
             self.cells.cell_size(),
             Queries::OtherPoints,
         );
-        self.transpose(fluid.len(), walls.len());
+        let offsets = self.list.offsets();
+        self.by_wall.build(
+            walls.len(),
+            (0..fluid.len()).map(|i| (offsets[i], self.list.of(i))),
+        );
         let [fluid_at_build, walls_at_build] = self.built_at.get_or_insert_with(Default::default);
         fluid_at_build.record(&fluid.x, &fluid.y);
         walls_at_build.record(&walls.x, &walls.y);
-    }
-
-    /// Lists, for each of the `wall_count` wall particles, the fluid particles (of `fluid_count`)
-    /// whose lists hold it, in increasing order (a counting sort).
-    fn transpose(&mut self, fluid_count: usize, wall_count: usize) {
-        let offsets = &mut self.by_wall_offsets;
-        offsets.clear();
-        offsets.resize(wall_count + 1, 0);
-        for i in 0..fluid_count {
-            for &a in self.list.of(i) {
-                offsets[a as usize + 1] += 1;
-            }
-        }
-        for a in 0..wall_count {
-            offsets[a + 1] += offsets[a];
-        }
-        self.by_wall.resize(offsets[wall_count], 0);
-        // Each wall particle's next free entry, kept in the offsets' own slots: after the
-        // loop entry a holds where a's list ends, which is where a + 1's starts.
-        for i in 0..fluid_count {
-            for &a in self.list.of(i) {
-                let entry = &mut offsets[a as usize];
-                self.by_wall[*entry] = i as u32;
-                *entry += 1;
-            }
-        }
-        // Shift back: a's list starts where a − 1's ends.
-        for a in (1..=wall_count).rev() {
-            offsets[a] = offsets[a - 1];
-        }
-        offsets[0] = 0;
     }
 
     /// Rebuilds the list if a pair may have come into range since it was built: the largest
@@ -118,7 +88,7 @@ impl WallPairs {
     /// must have been built).
     #[inline]
     pub fn fluid_of(&self, a: usize) -> &[u32] {
-        &self.by_wall[self.by_wall_offsets[a]..self.by_wall_offsets[a + 1]]
+        self.by_wall.of(a).1
     }
 }
 
