@@ -360,14 +360,20 @@ fn with_the_wendland_kernel_the_half_degree_heel_is_the_static_moment() {
     );
 }
 
+/// The coarse paper tank at spacing `dp` with the model recommended for small-angle design
+/// (cases/paper_dummy_wendland.toml): dummy walls, Wendland C2 at h = 1.6 dp, δ = 0.1.
+fn recommended(dp: Real) -> slosh::case::Case {
+    let mut case = dummy_wendland(dp);
+    case.sph.smoothing_ratio = Some(1.6);
+    case.sph.density_diffusion = 0.1;
+    case
+}
+
 #[test]
 fn with_the_recommended_model_the_three_degree_heel_is_the_static_moment() {
     // The recommended model (as the 0.5° test below) slowly heeled to 3° at dp = 2.5 mm, the
     // cubic spline's test above; predicted before the run: −0.9% to +0.3%.
-    let mut case = dummy_wendland(0.0025);
-    case.sph.smoothing_ratio = Some(1.6);
-    case.sph.density_diffusion = 0.1;
-    let (moment, expected) = common::heeled_moment_of(case, 3.0);
+    let (moment, expected) = common::heeled_moment_of(recommended(0.0025), 3.0);
     eprintln!(
         "3° heel: {moment:.5} N·m/m against the exact {expected:.5} ({:+.3}%)",
         100.0 * (moment / expected - 1.0)
@@ -383,10 +389,7 @@ fn with_the_recommended_model_the_three_degree_heel_is_the_static_moment() {
 fn with_the_recommended_model_the_half_degree_heel_is_the_static_moment() {
     // The model recommended for small-angle design (cases/paper_dummy_wendland.toml): Wendland
     // C2 at h = 1.6 dp with δ = 0.1, at dp = 2.5 mm as the test above; the 2% at 0.5°.
-    let mut case = dummy_wendland(0.0025);
-    case.sph.smoothing_ratio = Some(1.6);
-    case.sph.density_diffusion = 0.1;
-    let (moment, expected) = common::heeled_moment_of(case, 0.5);
+    let (moment, expected) = common::heeled_moment_of(recommended(0.0025), 0.5);
     eprintln!("0.5° heel: {moment} N·m/m against the exact {expected}");
     assert!(
         (moment / expected - 1.0).abs() < 0.02,
